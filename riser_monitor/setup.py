@@ -1,0 +1,38 @@
+import os
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = "riser_monitor"
+
+setup(
+    name=package_name,
+    version="0.1.0",
+    packages=find_packages(exclude=["test", "tests"]),
+    package_data={package_name: ["data/maps/*.nc", "data/*.yaml"]},
+    include_package_data=True,
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
+        ("share/" + package_name, ["package.xml"]),
+        (os.path.join("share", package_name, "config"), glob("config/*.yaml")),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=False,
+    maintainer="Riser monitor developers",
+    maintainer_email="riser-monitor@example.com",
+    description="Real-time stability monitor for deep-water top-tensioned risers under platform heave.",
+    license="Apache-2.0",
+    entry_points={
+        "console_scripts": [
+            "monitor = riser_monitor.nodes.monitor:main",
+            "analysis = riser_monitor.cli.analysis:main",
+            "heave_estimator = riser_monitor.nodes.heave_estimator:main",
+            "stability = riser_monitor.nodes.stability:main",
+            "simulator = riser_monitor.nodes.simulator:main",
+            "alarm = riser_monitor.nodes.alarm:main",
+            "synthetic_heave = riser_monitor.nodes.synthetic_heave:main",
+            "record = riser_monitor.nodes.record:main",
+            "replay = riser_monitor.nodes.replay:main",
+        ],
+    },
+)

@@ -1,0 +1,34 @@
+# Stability of the straight riser at the estimated heave point, looked up in precomputed
+# Floquet (paper section 3) and static-buckling maps by riser_monitor's stability node.
+
+# Enumeration of the regime (same values in RegimeAlarm.msg)
+uint8 REGIME_STABLE=0
+uint8 REGIME_PARAMETRIC_RESONANCE=1
+uint8 REGIME_SUBCRITICAL_LOCAL_BUCKLING=2
+uint8 REGIME_SUPERCRITICAL_LOCAL_BUCKLING=3
+uint8 REGIME_STATIC_BUCKLING=4
+uint8 REGIME_UNKNOWN=5
+
+std_msgs/Header header
+
+# The heave point looked up
+float64 amplitude_m               # a [m]
+float64 frequency_rad_s           # Omega [rad/s]
+
+# Floquet verdict (linearized eq. 9-16)
+float64 max_multiplier            # largest |Floquet multiplier| [-]; > 1 means unstable
+float64 growth_rate_per_s         # ln(max_multiplier) * Omega / (2 pi) [1/s]
+bool stable                       # max_multiplier <= 1
+float64 amplitude_margin_m        # distance in a to the nearest stability boundary at this Omega [m]; NaN if unknown
+
+# Static buckling at maximum set-down (eq. 18-19)
+float64 critical_set_down_m       # set-down at which the straight riser buckles statically [m]
+float64 static_margin_m           # critical_set_down_m - amplitude_m [m]; < 0: the riser buckles at each trough
+
+uint8 regime                      # REGIME_* predicted from the maps (nonlinear map where present)
+
+# Which map answered
+string map_name                   # file name of the Floquet map
+string map_fingerprint            # riser fingerprint of the map (equals the configured riser's)
+string tension_model              # "inextensible" or "extensible"
+bool outside_map                  # the point lay outside the map's grid (answer from the nearest edge)
