@@ -37,3 +37,4 @@ class AlarmLevel(enum.IntEnum):
     WARN = 1
     ALARM = 2
     CRITICAL = 3
+    STALE = 4                           # no fresh or trustworthy heave input (RegimeAlarm LEVEL_STALE)

@@ -1,0 +1,63 @@
+# riser_monitor: parameters of the monitor suite (installed to share/riser_monitor/config/).
+# The riser is paper Table 1 (Kuiper, Brugmans & Metrikine 2008) with A1 = 13.5e3 and
+# k = L W_a / a_c (eq. 17; riser.compensator_stiffness_n_m <= 0 selects that).  SI units.
+# One "/**" section (every node, any namespace, so `-r __ns:=/riser_a` keeps working): each
+# node takes the names it declares.  No per-node sections on purpose: rclpy lets a per-node
+# section of a file beat a command-line `-p`, and `-p name:=value` must always win.
+# `monitor` loads this file first; your own --params-file and -p override it.
+/**:
+  ros__parameters:
+    # riser (all nodes that need it), read-only
+    riser.youngs_modulus_pa: 2.1e11          # E [Pa]
+    riser.length_m: 2000.0                   # L [m]
+    riser.outer_diameter_m: 0.25             # D_o [m]
+    riser.inner_diameter_m: 0.22             # D_i [m]
+    riser.mass_per_length_kg_m: 136.7        # M [kg/m]
+    riser.submerged_weight_n_m: 735.3        # W_a [N/m]
+    riser.pretension_factor: 1.3             # f [-]
+    riser.water_density_kg_m3: 1025.0        # rho_f [kg/m^3]
+    riser.water_viscosity_pa_s: 1.0e-3       # mu [kg/(m s)]
+    riser.a1: 13500.0                        # A1 [-]
+    riser.a2: 0.24                           # A2 [-]
+    riser.critical_amplitude_m: 10.0         # a_c [m]
+    riser.compensator_stiffness_n_m: 0.0     # k [N/m]; 0 -> L W_a / a_c
+    riser.yield_stress_pa: 3.8e8             # sigma_y [Pa]
+    riser.tension_model: inextensible        # paper eq. (2)
+    # heave input and estimator (heave_estimator, simulator)
+    input_type: pointstamped                 # pointstamped | float64
+    estimator.window_s: 200.0                # >= 3 periods at 0.1 rad/s (188.5 s)
+    estimate_period_s: 1.0
+    # monitor
+    synthetic: true                          # embedded default: no sensor needed
+    record: false
+    executor: single                         # single | multi (docs/nodes.md: measured)
+    status_period_s: 10.0
+    # synthetic_heave
+    source: scenario                         # harmonic | harmonic_noise | irregular | scenario
+    scenario: build_up                       # stable -> parametric resonance -> local buckling
+    scenario_hold_s: 300.0
+    scenario_ramp_s: 300.0
+    noise_std_m: 0.05
+    amplitude_m: 2.0
+    frequency_rad_s: 0.6
+    rate_hz: 10.0
+    # stability (and the simulator's map look-ahead)
+    floquet_map_path: ""                     # "" -> shipped map for this riser
+    equilibrium_map_path: ""                 # "" -> shipped map for this riser, if any
+    use_equilibrium_map: true
+    heave_point: auto                        # auto | harmonic | spectral
+    # simulator
+    segments: 400
+    stations: 101
+    state_rate_hz: 2.0
+    initial_amplitude: 1.0e-5                # seed 0.02 m (eq. 20 with a small eta_hat)
+    lookahead: auto                          # map if shipped, else forward run
+    lookahead_horizon_s: 600.0
+    lookahead_period_s: 60.0
+    markers: true
+    # alarm
+    alarm.stale_after_s: 5.0
+    alarm.rise_updates: 2
+    alarm.fall_updates: 5
+    alarm.fall_hold_s: 30.0
+    diagnostics_period_s: 1.0

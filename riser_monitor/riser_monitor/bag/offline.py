@@ -1,0 +1,371 @@
+"""Offline analysis: the monitor pipeline on a bag's heave topic, as fast as the CPU allows.
+
+No ROS graph and no rclpy: heave messages (``geometry_msgs/msg/PointStamped``, z = heave [m],
+positive up) are decoded from the bag's own schema (``mcap_ros2``), pushed through
+:class:`riser_monitor.pipeline.MonitorPipeline` on data time (the header stamps, as the live
+nodes do), and the outputs are written as ``riser_msgs`` CDR (serialized by ``rosbags`` from
+the installed ``.msg`` definitions) to an output bag, each with the log time of the heave
+message that produced it:
+
+    /heave/estimate   riser_msgs/msg/HeaveEstimate
+    /riser/stability  riser_msgs/msg/StabilityAssessment
+    /riser/state      riser_msgs/msg/RiserState
+    /riser/alarm      riser_msgs/msg/RegimeAlarm
+
+The :class:`OfflineSummary` tells the regimes seen, the worst alarm (and when it was first
+reached), the largest simulated bending stress (when and where), and the speed as a multiple
+of real time.  A progress bar goes to stderr.
+"""
+from __future__ import annotations
+
+import enum
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Iterable, TextIO
+
+import numpy as np
+
+from .reader import BagReader, MissingTopicError, UndecodableTypeError
+from .schema import DefinitionSource
+from .writer import BagWriter, WriterOptions
+
+HEAVE_TYPE = "geometry_msgs/msg/PointStamped"
+OUTPUT_TOPICS = {
+    "HeaveEstimate": ("/heave/estimate", "riser_msgs/msg/HeaveEstimate"),
+    "StabilityResult": ("/riser/stability", "riser_msgs/msg/StabilityAssessment"),
+    "RiserStateSummary": ("/riser/state", "riser_msgs/msg/RiserState"),
+    "AlarmOutput": ("/riser/alarm", "riser_msgs/msg/RegimeAlarm"),
+}
+LEVEL_NAMES = {0: "ok", 1: "warn", 2: "alarm", 3: "critical", 4: "stale"}
+SEVERITY = {0: 0, 4: 1, 1: 2, 2: 3, 3: 4}  # stale ranks above ok, below warn
+
+
+def find_heave_topic(reader: BagReader, topic: str | None = None) -> str:
+    """The heave topic: the one named, else ``.../platform/heave``, else the only PointStamped."""
+    if topic:
+        reader.require_topic(topic, (HEAVE_TYPE,))
+        return topic
+    candidates = [t for t, i in reader.topics.items() if i.type_name == HEAVE_TYPE]
+    named = [t for t in candidates if t.endswith("platform/heave")]
+    if len(named) == 1:
+        return named[0]
+    if len(candidates) == 1:
+        return candidates[0]
+    raise MissingTopicError(
+        f"{str(reader.path)!r}: no heave topic ({HEAVE_TYPE} on .../platform/heave) among "
+        f"{ {t: i.type_name for t, i in reader.topics.items()} }"
+        + ("; several PointStamped topics: name one" if len(candidates) > 1 else ""))
+
+
+def stamp_seconds(header) -> float:
+    return float(header.stamp.sec) + 1e-9 * float(header.stamp.nanosec)
+
+
+class ProgressBar:
+    """``[#####.....]  45%  1234/5000  120x real time`` on one stderr line, at most 5 per second."""
+
+    def __init__(self, total: int, *, stream: TextIO | None = None, enabled: bool = True,
+                 label: str = "offline"):
+        self.total = max(int(total), 1)
+        self.stream = stream or sys.stderr
+        self.enabled = enabled
+        self.label = label
+        self._last = 0.0
+        self._t0 = time.perf_counter()
+
+    def update(self, done: int, data_s: float = 0.0, force: bool = False) -> None:
+        if not self.enabled:
+            return
+        now = time.perf_counter()
+        if not force and now - self._last < 0.2:
+            return
+        self._last = now
+        frac = min(done / self.total, 1.0)
+        bar = "#" * int(30 * frac) + "." * (30 - int(30 * frac))
+        wall = max(now - self._t0, 1e-9)
+        speed = f"  {data_s / wall:7.0f}x real time" if data_s > 0 else ""
+        self.stream.write(f"\r{self.label} [{bar}] {100 * frac:5.1f}%  {done}/{self.total}{speed}")
+        self.stream.flush()
+
+    def close(self, done: int, data_s: float = 0.0) -> None:
+        if self.enabled:
+            self.update(done, data_s, force=True)
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def make_encoder(definitions: DefinitionSource, frame_id: str = ""):
+    """The live nodes' own conversions when rclpy and riser_msgs are importable, else rosbags."""
+    try:
+        return ConversionsEncoder(frame_id)
+    except ImportError:
+        return OutputEncoder(definitions, frame_id)
+
+
+class ConversionsEncoder:
+    """Pipeline outputs -> riser_msgs CDR through ``riser_monitor.conversions`` (what the nodes
+    publish) and ``rclpy.serialization.serialize_message`` (works without a running graph)."""
+
+    backend = "rclpy"
+
+    def __init__(self, frame_id: str = ""):
+        from rclpy.serialization import serialize_message
+
+        from riser_monitor import conversions as c
+
+        self.frame_id = frame_id
+        self._serialize = serialize_message
+        self._convert = {"HeaveEstimate": c.heave_estimate_to_msg, "StabilityResult": c.stability_to_msg,
+                         "RiserStateSummary": c.state_to_msg, "AlarmOutput": c.alarm_to_msg}
+
+    def encode(self, out) -> tuple[str, str, bytes] | None:
+        name = type(out).__name__
+        fn = self._convert.get(name)
+        if fn is None:
+            return None
+        topic, type_name = OUTPUT_TOPICS[name]
+        return topic, type_name, self._serialize(fn(out, frame_id=self.frame_id))
+
+
+class OutputEncoder:
+    """Pipeline outputs -> riser_msgs CDR bytes, with rosbags' serializer built from the .msg text
+    (no rclpy needed).
+
+    Every message field takes the output attribute of the same name (enums as their integer
+    value, arrays as float64); ``header.stamp`` is the output's ``stamp_s``.
+    """
+
+    backend = "rosbags"
+
+    def __init__(self, definitions: DefinitionSource, frame_id: str = ""):
+        from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+        self.definitions = definitions
+        self.frame_id = frame_id
+        self.store = get_typestore(Stores.ROS2_JAZZY)
+        for _, type_name in OUTPUT_TOPICS.values():
+            self.store.register(get_types_from_msg(definitions.full_text(type_name), type_name))
+        T = self.store.types
+        self._time = T["builtin_interfaces/msg/Time"]
+        self._header = T["std_msgs/msg/Header"]
+        self._fields = {tn: [f[0] for f in self.store.fielddefs[tn][1]]
+                        for _, tn in OUTPUT_TOPICS.values()}
+
+    def header(self, stamp_s: float):
+        if not math.isfinite(stamp_s):
+            stamp_s = 0.0
+        ns = int(round(stamp_s * 1e9))
+        return self._header(stamp=self._time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000),
+                            frame_id=self.frame_id)
+
+    def encode(self, out) -> tuple[str, str, bytes] | None:
+        key = OUTPUT_TOPICS.get(type(out).__name__)
+        if key is None:
+            return None
+        topic, type_name = key
+        cls = self.store.types[type_name]
+        values = {}
+        for name in self._fields[type_name]:
+            if name == "header":
+                values[name] = self.header(getattr(out, "stamp_s", math.nan))
+                continue
+            v = getattr(out, name)
+            if isinstance(v, enum.Enum):
+                v = int(v.value)
+            elif isinstance(v, np.ndarray):
+                v = np.ascontiguousarray(v, dtype=np.float64)
+            elif isinstance(v, (np.floating,)):
+                v = float(v)
+            elif isinstance(v, (np.integer,)):
+                v = int(v)
+            elif isinstance(v, np.bool_):
+                v = bool(v)
+            values[name] = v
+        return topic, type_name, bytes(self.store.serialize_cdr(cls(**values), type_name))
+
+
+@dataclass
+class OfflineSummary:
+    """What the offline analysis saw (times are data time = heave stamps [s since epoch])."""
+
+    bag: str
+    heave_topic: str
+    samples: int = 0
+    data_start_s: float = math.nan
+    data_end_s: float = math.nan
+    wall_s: float = 0.0
+    estimates: int = 0
+    states: int = 0
+    alarms: int = 0
+    regimes_seen: list[str] = field(default_factory=list)         # alarm verdicts, in order seen
+    map_regimes_seen: list[str] = field(default_factory=list)     # stability-map regimes
+    worst_level: str = "ok"
+    worst_level_value: int = 0
+    worst_level_first_s: float = math.nan
+    worst_regime: str = ""
+    worst_reason: str = ""
+    final_level: str = ""
+    final_regime: str = ""
+    max_stress_pa: float = math.nan
+    max_stress_s: float = math.nan
+    max_stress_depth_m: float = math.nan
+    truncated: bool = False
+    output: str = ""
+    levels: list[tuple[float, int, int]] = field(default_factory=list, repr=False)  # (t, level, regime)
+
+    @property
+    def duration_s(self) -> float:
+        return (self.data_end_s - self.data_start_s) if self.samples > 1 else 0.0
+
+    @property
+    def real_time_factor(self) -> float:
+        return self.duration_s / self.wall_s if self.wall_s > 0 else math.inf
+
+    def as_dict(self) -> dict:
+        rel = (lambda t: t - self.data_start_s if math.isfinite(t) else math.nan)
+        return {
+            "bag": self.bag, "heave_topic": self.heave_topic, "samples": self.samples,
+            "duration_s": self.duration_s, "wall_s": self.wall_s,
+            "real_time_factor": self.real_time_factor, "truncated": self.truncated,
+            "estimates": self.estimates, "states": self.states, "alarms": self.alarms,
+            "regimes_seen": self.regimes_seen, "map_regimes_seen": self.map_regimes_seen,
+            "worst_alarm": {"level": self.worst_level, "regime": self.worst_regime,
+                            "first_at_s": rel(self.worst_level_first_s), "reason": self.worst_reason},
+            "final_alarm": {"level": self.final_level, "regime": self.final_regime},
+            "max_bending_stress": {"stress_pa": self.max_stress_pa, "at_s": rel(self.max_stress_s),
+                                   "depth_m": self.max_stress_depth_m},
+            "output": self.output,
+        }
+
+    def text(self) -> str:
+        d = self.as_dict()
+        w, s = d["worst_alarm"], d["max_bending_stress"]
+        lines = [
+            f"bag            {self.bag}{' (TRUNCATED: read up to the cut)' if self.truncated else ''}",
+            f"heave topic    {self.heave_topic}: {self.samples} samples over {self.duration_s:.1f} s",
+            f"speed          {self.wall_s:.2f} s wall = {self.real_time_factor:.0f}x real time",
+            f"regimes seen   {', '.join(self.regimes_seen) or 'none'}"
+            f" (maps: {', '.join(self.map_regimes_seen) or 'none'})",
+            f"worst alarm    {w['level'].upper()} ({w['regime']}) first at t = {w['first_at_s']:.1f} s: {w['reason']}",
+            f"final alarm    {self.final_level.upper()} ({self.final_regime})",
+            (f"max stress     {s['stress_pa'] / 1e6:.2f} MPa at t = {s['at_s']:.1f} s, z = {s['depth_m']:.0f} m"
+             if math.isfinite(self.max_stress_pa) else "max stress     (no simulated state)"),
+        ]
+        if self.output:
+            lines.append(f"output bag     {self.output}")
+        return "\n".join(lines)
+
+
+def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topic: str | None = None,
+                params=None, config=None, pipeline=None, progress: bool = True,
+                definitions: DefinitionSource | None = None,
+                on_warning: Callable[[str], None] | None = None,
+                writer_options: WriterOptions | None = None) -> OfflineSummary:
+    """Run the monitor pipeline on ``bag``'s heave topic; optionally write ``output`` bag.
+
+    Raises :class:`~riser_monitor.bag.reader.BagError` subclasses for a file that is not MCAP,
+    a bag without a heave topic or a heave message that does not decode; a truncated bag is
+    analysed up to the cut (``summary.truncated``; a warning through ``on_warning``).
+    """
+    reader = BagReader(bag, on_warning=on_warning)
+    topic = find_heave_topic(reader, heave_topic)
+    decode = reader.decoder(topic)
+    messages = reader.messages([topic])
+    first = next(messages, None)
+    if first is None:
+        raise MissingTopicError(f"{str(bag)!r}: topic {topic!r} holds no message")
+    msg0 = decode(first.data)  # refuse an undecodable heave topic before any work
+    if not hasattr(msg0, "point") or not hasattr(msg0, "header"):
+        raise UndecodableTypeError(f"{str(bag)!r}: {topic!r} does not carry PointStamped heave")
+
+    if pipeline is None:
+        from riser_monitor.pipeline import MonitorConfig, MonitorPipeline
+        from riser_monitor.physics.params import RiserParams
+        pipeline = MonitorPipeline(params or RiserParams(), config or MonitorConfig())
+
+    definitions = definitions or DefinitionSource()
+    encoder = writer = None
+    if output is not None:
+        encoder = make_encoder(definitions)
+        writer = BagWriter(output, writer_options or WriterOptions(flush_period_s=0),
+                           definitions=definitions)
+        for t, ty in OUTPUT_TOPICS.values():
+            writer.add_topic(t, ty, definition=definitions.full_text(ty))
+
+    summary = OfflineSummary(bag=str(bag), heave_topic=topic, truncated=reader.truncated,
+                             output=str(output) if output is not None else "")
+    total = reader.topics[topic].message_count
+    bar = ProgressBar(total, enabled=progress)
+    t_wall0 = time.perf_counter()
+
+    def handle(outs, log_ns: int):
+        for out in outs:
+            name = type(out).__name__
+            if name == "HeaveEstimate":
+                summary.estimates += 1
+            elif name == "StabilityResult":
+                label = out.regime.name.lower()
+                if label not in summary.map_regimes_seen:
+                    summary.map_regimes_seen.append(label)
+            elif name == "RiserStateSummary":
+                summary.states += 1
+                if not (out.max_bending_stress_pa <= summary.max_stress_pa):  # NaN-safe max
+                    summary.max_stress_pa = float(out.max_bending_stress_pa)
+                    summary.max_stress_s = float(out.stamp_s)
+                    summary.max_stress_depth_m = float(out.max_bending_stress_depth_m)
+            elif name == "AlarmOutput":
+                summary.alarms += 1
+                level, regime = int(out.level), int(out.regime)
+                summary.levels.append((float(out.stamp_s), level, regime))
+                label = out.regime.name.lower()
+                if label not in summary.regimes_seen:
+                    summary.regimes_seen.append(label)
+                if summary.alarms == 1 or \
+                        SEVERITY.get(level, 0) > SEVERITY.get(summary.worst_level_value, 0):
+                    summary.worst_level_value = level
+                    summary.worst_level = LEVEL_NAMES.get(level, str(level))
+                    summary.worst_level_first_s = float(out.stamp_s)
+                    summary.worst_regime = label
+                    summary.worst_reason = out.reason
+                summary.final_level = LEVEL_NAMES.get(level, str(level))
+                summary.final_regime = label
+            if writer is not None:
+                enc = encoder.encode(out)
+                if enc is not None:
+                    writer.write(enc[0], enc[2], log_time_ns=log_ns)
+
+    def samples():
+        yield first, msg0
+        for m in messages:
+            yield m, decode(m.data)
+
+    try:
+        for m, msg in samples():
+            t = stamp_seconds(msg.header)
+            if summary.samples == 0:
+                summary.data_start_s = t
+            summary.samples += 1
+            summary.data_end_s = t if not math.isfinite(summary.data_end_s) else max(summary.data_end_s, t)
+            handle(pipeline.push_heave(t, float(msg.point.z)), m.log_time_ns)
+            if progress and summary.samples % 64 == 0:
+                bar.update(summary.samples, summary.data_end_s - summary.data_start_s)
+    finally:
+        summary.wall_s = time.perf_counter() - t_wall0
+        bar.close(summary.samples, summary.duration_s)
+        if writer is not None:
+            writer.close()
+    return summary
+
+
+def verdict_at(levels: Iterable[tuple[float, int, int]], t_s: float) -> tuple[int, int] | None:
+    """(level, regime) in force at data time ``t_s`` from a list of (stamp, level, regime)."""
+    last = None
+    for stamp, level, regime in levels:
+        if stamp <= t_s + 1e-9:
+            last = (level, regime)
+        else:
+            break
+    return last

@@ -1,0 +1,256 @@
+"""Message <-> dataclass/numpy conversions for the riser_msgs types and the standard messages used.
+
+Nothing else lives here: no node logic, no physics.  The dataclasses are those of the pure
+core (physics/heave.py, physics/assessment.py, physics/alarm_logic.py), so that the nodes, the
+offline pipeline and the bag tools speak the same records.  Times are float seconds
+(``stamp_s``) in the core and ``builtin_interfaces/Time`` in messages.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Point
+from riser_msgs.msg import HeaveEstimate as HeaveEstimateMsg
+from riser_msgs.msg import RegimeAlarm as RegimeAlarmMsg
+from riser_msgs.msg import RiserState as RiserStateMsg
+from riser_msgs.msg import StabilityAssessment as StabilityAssessmentMsg
+from std_msgs.msg import ColorRGBA
+from visualization_msgs.msg import Marker, MarkerArray
+
+from .physics.alarm_logic import DIAGNOSTIC_LEVEL, AlarmOutput
+from .physics.assessment import RiserStateSummary, StabilityResult
+from .physics.heave import HeaveEstimate, harmonic_share
+from .physics.regime import AlarmLevel, Regime
+
+_UINT32_MAX = 2**32 - 1
+
+
+# ---- time ------------------------------------------------------------------------------
+def to_stamp(t_s: float) -> Time:
+    """float seconds -> builtin_interfaces/Time (NaN/negative -> zero stamp)."""
+    if not math.isfinite(t_s) or t_s < 0:
+        return Time()
+    sec = int(math.floor(t_s))
+    nsec = int(round((t_s - sec) * 1e9))
+    if nsec >= 1_000_000_000:
+        sec, nsec = sec + 1, nsec - 1_000_000_000
+    return Time(sec=sec, nanosec=nsec)
+
+
+def from_stamp(stamp) -> float:
+    """builtin_interfaces/Time -> float seconds."""
+    return float(stamp.sec) + 1e-9 * float(stamp.nanosec)
+
+
+def _u32(n) -> int:
+    return int(min(max(int(n), 0), _UINT32_MAX))
+
+
+# ---- heave input ------------------------------------------------------------------------
+def heave_from_point_stamped(msg) -> tuple[float, float]:
+    """geometry_msgs/PointStamped -> (t [s], heave z [m], positive up)."""
+    return from_stamp(msg.header.stamp), float(msg.point.z)
+
+
+# ---- HeaveEstimate ----------------------------------------------------------------------
+def heave_estimate_to_msg(est: HeaveEstimate, frame_id: str = "") -> HeaveEstimateMsg:
+    m = HeaveEstimateMsg()
+    m.header.stamp = to_stamp(est.stamp_s)
+    m.header.frame_id = frame_id
+    m.amplitude_m = float(est.amplitude_m)
+    m.frequency_rad_s = float(est.frequency_rad_s)
+    m.period_s = float(est.period_s)
+    m.mean_m = float(est.mean_m)
+    m.significant_amplitude_m = float(est.significant_amplitude_m)
+    m.peak_frequency_rad_s = float(est.peak_frequency_rad_s)
+    m.window_s = float(est.window_s)
+    m.sample_count = _u32(est.sample_count)
+    m.rejected_count = _u32(est.rejected_count)
+    m.rejected_total = _u32(est.rejected_total)
+    m.sample_rate_hz = float(est.sample_rate_hz)
+    m.gap_s = float(est.gap_s)
+    m.quality = float(est.quality)
+    m.valid = bool(est.valid)
+    return m
+
+
+def msg_to_heave_estimate(m: HeaveEstimateMsg) -> HeaveEstimate:
+    """The message has no phase / coverage / R^2 fields: phase NaN, coverage 1 when valid, and
+    the harmonic fraction recomputed as 2 a^2 / H^2 (H the significant amplitude), which is the
+    variance share of the fitted sine (a^2 / 2 of std^2 = H^2 / 4)."""
+    return HeaveEstimate(
+        stamp_s=from_stamp(m.header.stamp), amplitude_m=m.amplitude_m,
+        frequency_rad_s=m.frequency_rad_s, period_s=m.period_s, mean_m=m.mean_m,
+        phase_rad=math.nan, significant_amplitude_m=m.significant_amplitude_m,
+        peak_frequency_rad_s=m.peak_frequency_rad_s, window_s=m.window_s,
+        sample_count=int(m.sample_count), rejected_count=int(m.rejected_count),
+        rejected_total=int(m.rejected_total), sample_rate_hz=m.sample_rate_hz, gap_s=m.gap_s,
+        coverage=1.0 if m.valid else 0.0,
+        harmonic_fraction=harmonic_share(m.amplitude_m, m.significant_amplitude_m),
+        quality=m.quality, valid=bool(m.valid))
+
+
+# ---- StabilityAssessment ----------------------------------------------------------------
+def stability_to_msg(st: StabilityResult, frame_id: str = "") -> StabilityAssessmentMsg:
+    m = StabilityAssessmentMsg()
+    m.header.stamp = to_stamp(st.stamp_s)
+    m.header.frame_id = frame_id
+    m.amplitude_m = float(st.amplitude_m)
+    m.frequency_rad_s = float(st.frequency_rad_s)
+    m.max_multiplier = float(st.max_multiplier)
+    m.growth_rate_per_s = float(st.growth_rate_per_s)
+    m.stable = bool(st.stable)
+    m.amplitude_margin_m = float(st.amplitude_margin_m)
+    m.critical_set_down_m = float(st.critical_set_down_m)
+    m.static_margin_m = float(st.static_margin_m)
+    m.regime = int(st.regime)
+    m.map_name = st.map_name
+    m.map_fingerprint = st.map_fingerprint
+    m.tension_model = st.tension_model
+    m.outside_map = bool(st.outside_map)
+    return m
+
+
+def msg_to_stability(m: StabilityAssessmentMsg) -> StabilityResult:
+    return StabilityResult(
+        stamp_s=from_stamp(m.header.stamp), amplitude_m=m.amplitude_m,
+        frequency_rad_s=m.frequency_rad_s, max_multiplier=m.max_multiplier,
+        growth_rate_per_s=m.growth_rate_per_s, stable=bool(m.stable),
+        amplitude_margin_m=m.amplitude_margin_m, critical_set_down_m=m.critical_set_down_m,
+        static_margin_m=m.static_margin_m, regime=_regime(m.regime), map_name=m.map_name,
+        map_fingerprint=m.map_fingerprint, tension_model=m.tension_model,
+        outside_map=bool(m.outside_map))
+
+
+def _regime(value: int) -> Regime:
+    try:
+        return Regime(int(value))
+    except ValueError:
+        return Regime.UNKNOWN
+
+
+# ---- RiserState -------------------------------------------------------------------------
+def state_to_msg(s: RiserStateSummary, frame_id: str = "") -> RiserStateMsg:
+    m = RiserStateMsg()
+    m.header.stamp = to_stamp(s.stamp_s)
+    m.header.frame_id = frame_id
+    m.simulated_time_s = float(s.simulated_time_s)
+    m.heave_m = float(s.heave_m)
+    m.depth_m = np.asarray(s.depth_m, dtype=float)
+    m.deflection_m = np.asarray(s.deflection_m, dtype=float)
+    m.bending_stress_pa = np.asarray(s.bending_stress_pa, dtype=float)
+    m.max_deflection_m = float(s.max_deflection_m)
+    m.max_deflection_depth_m = float(s.max_deflection_depth_m)
+    m.max_bending_stress_pa = float(s.max_bending_stress_pa)
+    m.max_bending_stress_depth_m = float(s.max_bending_stress_depth_m)
+    m.peak_deflection_m = float(s.peak_deflection_m)
+    m.peak_bending_stress_pa = float(s.peak_bending_stress_pa)
+    m.max_slope_squared = float(s.max_slope_squared)
+    m.validity_exceeded = bool(s.validity_exceeded)
+    m.validity_limit = float(s.validity_limit)
+    m.predicted_max_deflection_m = float(s.predicted_max_deflection_m)
+    m.predicted_max_bending_stress_pa = float(s.predicted_max_bending_stress_pa)
+    m.predicted_regime = int(s.predicted_regime)
+    return m
+
+
+def msg_to_state(m: RiserStateMsg) -> RiserStateSummary:
+    return RiserStateSummary(
+        stamp_s=from_stamp(m.header.stamp), simulated_time_s=m.simulated_time_s,
+        heave_m=m.heave_m, depth_m=np.asarray(m.depth_m, dtype=float),
+        deflection_m=np.asarray(m.deflection_m, dtype=float),
+        bending_stress_pa=np.asarray(m.bending_stress_pa, dtype=float),
+        max_deflection_m=m.max_deflection_m, max_deflection_depth_m=m.max_deflection_depth_m,
+        max_bending_stress_pa=m.max_bending_stress_pa,
+        max_bending_stress_depth_m=m.max_bending_stress_depth_m,
+        peak_deflection_m=m.peak_deflection_m, peak_bending_stress_pa=m.peak_bending_stress_pa,
+        max_slope_squared=m.max_slope_squared, validity_exceeded=bool(m.validity_exceeded),
+        validity_limit=m.validity_limit,
+        predicted_max_deflection_m=m.predicted_max_deflection_m,
+        predicted_max_bending_stress_pa=m.predicted_max_bending_stress_pa,
+        predicted_regime=_regime(m.predicted_regime))
+
+
+# ---- RegimeAlarm and /diagnostics --------------------------------------------------------
+def alarm_to_msg(a: AlarmOutput, frame_id: str = "") -> RegimeAlarmMsg:
+    m = RegimeAlarmMsg()
+    m.header.stamp = to_stamp(a.stamp_s)
+    m.header.frame_id = frame_id
+    m.level = int(a.level)
+    m.regime = int(a.regime)
+    m.regime_label = a.regime_label
+    m.amplitude_m = float(a.amplitude_m)
+    m.frequency_rad_s = float(a.frequency_rad_s)
+    m.max_bending_stress_pa = float(a.max_bending_stress_pa)
+    m.yield_stress_pa = float(a.yield_stress_pa)
+    m.stress_utilization = float(a.stress_utilization)
+    m.max_multiplier = float(a.max_multiplier)
+    m.level_since_s = float(a.level_since_s)
+    m.reason = a.reason
+    return m
+
+
+def alarm_to_diagnostics(a: AlarmOutput, name: str, hardware_id: str,
+                         stamp=None) -> DiagnosticArray:
+    """One DiagnosticStatus (OK/WARN/ERROR/STALE) with the alarm's figures as key-values."""
+    status = DiagnosticStatus()
+    status.level = bytes([DIAGNOSTIC_LEVEL[AlarmLevel(a.level)]])
+    status.name = name
+    status.hardware_id = hardware_id
+    status.message = f"{AlarmLevel(a.level).name}: {a.reason}"
+    values = {
+        "level": AlarmLevel(a.level).name, "regime": a.regime_label,
+        "amplitude_m": f"{a.amplitude_m:.3f}", "frequency_rad_s": f"{a.frequency_rad_s:.4f}",
+        "max_bending_stress_pa": f"{a.max_bending_stress_pa:.4g}",
+        "stress_utilization": f"{a.stress_utilization:.3f}",
+        "max_multiplier": f"{a.max_multiplier:.4f}", "level_since_s": f"{a.level_since_s:.1f}",
+    }
+    status.values = [KeyValue(key=k, value=v) for k, v in values.items()]
+    arr = DiagnosticArray()
+    arr.header.stamp = stamp if stamp is not None else to_stamp(a.stamp_s)
+    arr.status = [status]
+    return arr
+
+
+# ---- MarkerArray ------------------------------------------------------------------------
+def _stress_colour(util: float) -> ColorRGBA:
+    """Green (0) -> yellow (0.5) -> red (>= 1 of yield)."""
+    u = float(np.clip(util, 0.0, 1.0)) if math.isfinite(util) else 0.0
+    return ColorRGBA(r=min(1.0, 2.0 * u), g=min(1.0, 2.0 * (1.0 - u)), b=0.0, a=1.0)
+
+
+def state_to_markers(s: RiserStateSummary, yield_stress_pa: float, frame_id: str,
+                     stamp=None, deflection_scale: float = 1.0) -> MarkerArray:
+    """The riser as a LINE_STRIP in the x-z plane (x = deflection x scale, z = -depth, m),
+    each vertex coloured by |sigma_b| / sigma_y, plus a text marker with the maxima."""
+    line = Marker()
+    line.header.frame_id = frame_id
+    line.header.stamp = stamp if stamp is not None else to_stamp(s.stamp_s)
+    line.ns = "riser"
+    line.id = 0
+    line.type = Marker.LINE_STRIP
+    line.action = Marker.ADD
+    line.pose.orientation.w = 1.0
+    line.scale.x = 2.0
+    depth = np.asarray(s.depth_m, dtype=float)
+    w = np.asarray(s.deflection_m, dtype=float) * deflection_scale
+    util = np.abs(np.asarray(s.bending_stress_pa, dtype=float)) / yield_stress_pa
+    line.points = [Point(x=float(x), y=0.0, z=float(-d)) for x, d in zip(w, depth)]
+    line.colors = [_stress_colour(u) for u in util]
+    line.color = _stress_colour(float(util.max()) if util.size else 0.0)
+    text = Marker()
+    text.header = line.header
+    text.ns = "riser"
+    text.id = 1
+    text.type = Marker.TEXT_VIEW_FACING
+    text.action = Marker.ADD
+    text.pose.orientation.w = 1.0
+    text.pose.position.x = 50.0
+    text.scale.z = 40.0
+    text.color = ColorRGBA(r=1.0, g=1.0, b=1.0, a=1.0)
+    text.text = (f"max |w| {s.max_deflection_m:.2f} m at {s.max_deflection_depth_m:.0f} m, "
+                 f"max sigma_b {s.max_bending_stress_pa / 1e6:.0f} MPa")
+    return MarkerArray(markers=[line, text])

@@ -1,0 +1,108 @@
+"""``alarm``: the operator's verdict, riser_msgs/RegimeAlarm on ``riser/alarm`` and ``/diagnostics``.
+
+Combines ``heave/estimate``, ``riser/stability`` and ``riser/state`` with the level policy and
+hysteresis of ``physics.alarm_logic`` (OK / WARN / ALARM / CRITICAL / STALE; see docs/nodes.md).
+One update per heave estimate, exactly as the offline pipeline does: on the stability
+assessment that answers a valid estimate, or on the invalid estimate itself.  A timer turns
+the alarm STALE when no estimate arrives: the data clock then runs on as ``newest stamp +
+time since it arrived`` (so sensor and monitor clocks need not agree).  /diagnostics carries
+one DiagnosticStatus (name ``<namespace>/riser_monitor``, level OK/WARN/ERROR/STALE,
+key-values), published on every update and at ``diagnostics_period_s``.
+"""
+from __future__ import annotations
+
+import math
+import sys
+
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.node import Node
+
+from .. import conversions
+from ..physics.alarm_logic import AlarmLogic
+from . import _common as c
+
+
+class AlarmNode(Node):
+    def __init__(self, **kwargs):
+        super().__init__(kwargs.pop("node_name", "alarm"), **kwargs)
+        self.params = c.declare_riser(self)
+        self.policy = c.declare_alarm_policy(self)
+        period = c.declare(self, "diagnostics_period_s", 1.0,
+                           "period of /diagnostics and of the staleness check [s]",
+                           read_only=True, float_range=(0.01, 3600.0))
+        self.frame_id = c.declare(self, "frame_id", "riser", "frame_id of the alarms")
+        ns = self.get_namespace().rstrip("/")
+        self.diag_name = c.declare(self, "diagnostic_name", f"{ns}/riser_monitor".lstrip("/"),
+                                   "DiagnosticStatus name")
+        self.hardware_id = c.declare(self, "hardware_id", ns.strip("/") or "riser",
+                                     "DiagnosticStatus hardware_id")
+        self.logic = AlarmLogic(self.policy, self.params.yield_stress_pa)
+        self.latest = None
+        self._data_stamp = math.nan       # newest data time seen
+        self._data_at = math.nan          # node-clock time it arrived
+        self.pub = self.create_publisher(conversions.RegimeAlarmMsg, c.ALARM_TOPIC, c.reliable_qos())
+        self.diag_pub = self.create_publisher(DiagnosticArray, c.DIAGNOSTICS_TOPIC, c.reliable_qos())
+        q = c.reliable_qos()
+        self.create_subscription(conversions.HeaveEstimateMsg, c.ESTIMATE_TOPIC, self._on_estimate, q)
+        self.create_subscription(conversions.StabilityAssessmentMsg, c.STABILITY_TOPIC,
+                                 self._on_stability, q)
+        self.create_subscription(conversions.RiserStateMsg, c.STATE_TOPIC, self._on_state, q)
+        self.period_s = period
+        self.create_timer(period, self._on_timer)
+
+    def _clock_s(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _saw(self, stamp_s: float) -> None:
+        if math.isfinite(stamp_s) and not (stamp_s <= self._data_stamp):
+            self._data_stamp = stamp_s
+            self._data_at = self._clock_s()
+
+    def data_now_s(self) -> float:
+        if not math.isfinite(self._data_stamp):
+            return math.nan
+        return self._data_stamp + max(0.0, self._clock_s() - self._data_at)
+
+    def _on_estimate(self, msg) -> None:
+        est = conversions.msg_to_heave_estimate(msg)
+        if est.sample_count > 0:
+            self._saw(est.stamp_s)
+        self.logic.on_estimate(est)
+        if not est.valid:
+            self._update(est.stamp_s)
+
+    def _on_stability(self, msg) -> None:
+        st = conversions.msg_to_stability(msg)
+        self.logic.on_stability(st)
+        self._update(st.stamp_s)
+
+    def _on_state(self, msg) -> None:
+        self.logic.on_state(conversions.msg_to_state(msg))
+
+    def _on_timer(self) -> None:
+        now = self.data_now_s()
+        if not math.isfinite(now):
+            return
+        if self.latest is None or self._clock_s() - self._data_at > self.policy.stale_after_s:
+            self._update(now)
+        elif self.latest is not None:
+            self.diag_pub.publish(conversions.alarm_to_diagnostics(
+                self.latest, self.diag_name, self.hardware_id, self.get_clock().now().to_msg()))
+
+    def _update(self, stamp_s: float) -> None:
+        now = stamp_s if math.isfinite(stamp_s) else self.data_now_s()
+        if not math.isfinite(now):
+            return
+        out = self.logic.update(now)
+        self.latest = out
+        self.pub.publish(conversions.alarm_to_msg(out, self.frame_id))
+        self.diag_pub.publish(conversions.alarm_to_diagnostics(
+            out, self.diag_name, self.hardware_id, self.get_clock().now().to_msg()))
+
+
+def main(args=None) -> int:
+    return c.run_nodes(lambda: [AlarmNode()], args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

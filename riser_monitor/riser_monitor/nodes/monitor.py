@@ -1,0 +1,175 @@
+"""``monitor``: the whole suite in one process, one executor.
+
+Nodes: heave_estimator, stability, simulator, alarm, this ``monitor`` node (status line), and,
+with ``synthetic:=true`` (the default of the shipped config/monitor.yaml, so that the README's
+run command shows something real with no sensor attached), synthetic_heave; with
+``record:=true`` also the MCAP recorder (issue 6).  The shipped YAML (Table 1 riser) is
+loaded first; ``--params-file`` of your own replaces it and ``-p name:=value`` overrides.
+
+    ros2 run riser_monitor monitor                                     # synthetic heave
+    ros2 run riser_monitor monitor --ros-args -p synthetic:=false      # real sensor
+    ros2 run riser_monitor monitor --ros-args -r __ns:=/riser_a        # another riser
+
+Status line (logged when level or regime changes, and every ``status_period_s``)::
+
+    [WARN] parametric_resonance | a 3.00 m, Omega 1.600 rad/s | max stress 12 MPa (0.03 sigma_y)
+"""
+from __future__ import annotations
+
+import math
+import sys
+
+from rclpy.node import Node
+
+from .. import conversions
+from ..physics.regime import AlarmLevel
+from . import _common as c
+from .alarm import AlarmNode
+from .heave_estimator import HeaveEstimatorNode
+from .simulator import SimulatorNode
+from .stability import StabilityNode
+from .synthetic_heave import SyntheticHeaveNode
+
+
+class MonitorNode(Node):
+    """The status line: subscribes riser/alarm and riser/state, logs a concise summary."""
+
+    def __init__(self, **kwargs):
+        super().__init__(kwargs.pop("node_name", "monitor"), **kwargs)
+        self.synthetic = c.declare(self, "synthetic", True,
+                                   "also run the synthetic heave publisher", read_only=True)
+        self.record = c.declare(self, "record", False, "also run the MCAP recorder",
+                                read_only=True)
+        self.executor_kind = c.declare(self, "executor", "single", "executor of the process",
+                                       read_only=True, choices=("single", "multi"))
+        self.status_period_s = c.declare(self, "status_period_s", 10.0,
+                                         "status line at least this often [s]",
+                                         float_range=(0.1, 3600.0))
+        self.alarm = None
+        self.state = None
+        self.last_line = ""
+        self._last_key = None
+        self._last_log_s = -math.inf
+        self.lines: list = []              # logged status lines (tests, bench)
+        self.create_subscription(conversions.RegimeAlarmMsg, c.ALARM_TOPIC, self._on_alarm,
+                                 c.reliable_qos())
+        self.create_subscription(conversions.RiserStateMsg, c.STATE_TOPIC, self._on_state,
+                                 c.reliable_qos())
+        self.create_timer(1.0, self._on_timer)
+
+    def _on_state(self, msg) -> None:
+        self.state = msg
+
+    def _on_alarm(self, msg) -> None:
+        self.alarm = msg
+        key = (msg.level, msg.regime)
+        if key != self._last_key:
+            self._last_key = key
+            self._log()
+
+    def _on_timer(self) -> None:
+        now = self.get_clock().now().nanoseconds * 1e-9
+        if now - self._last_log_s >= self.status_period_s:
+            self._log()
+
+    def status_line(self) -> str:
+        a = self.alarm
+        if a is None:
+            return "[STALE] waiting for heave on " + self.resolve_topic_name(c.HEAVE_TOPIC)
+        try:
+            level = AlarmLevel(a.level).name
+        except ValueError:
+            level = str(a.level)
+        if level == "STALE":
+            return f"[STALE] {a.reason}"
+        stress = a.max_bending_stress_pa
+        sim = ""
+        if self.state is not None:
+            sim = f" | sim {self.state.max_deflection_m:.2f} m"
+        stress_txt = (f"{stress / 1e6:.0f} MPa ({a.stress_utilization:.2f} sigma_y)"
+                      if math.isfinite(stress) else "n/a")
+        return (f"[{level}] {a.regime_label} | a {a.amplitude_m:.2f} m, Omega "
+                f"{a.frequency_rad_s:.3f} rad/s | max stress {stress_txt}{sim} | {a.reason}")
+
+    def _log(self) -> None:
+        line = self.status_line()
+        self._last_log_s = self.get_clock().now().nanoseconds * 1e-9
+        self.last_line = line
+        self.lines.append(line)
+        del self.lines[:-100]
+        level = self.alarm.level if self.alarm is not None else AlarmLevel.STALE
+        log = self.get_logger()
+        # one call site per severity (rclpy refuses a severity change at one call site)
+        if level in (AlarmLevel.WARN, AlarmLevel.STALE):
+            log.warning(line)
+        elif level in (AlarmLevel.ALARM, AlarmLevel.CRITICAL):
+            log.error(line)
+        else:
+            log.info(line)
+
+
+def build_suite(*, synthetic: bool | None = None, record: bool | None = None,
+                overrides: dict | None = None, **node_kwargs) -> list:
+    """All nodes of one riser. ``node_kwargs`` (context=, namespace=, ...) go to every node;
+    ``overrides`` maps a node name to its ``parameter_overrides`` list."""
+    overrides = overrides or {}
+
+    def kw(name):
+        d = dict(node_kwargs)
+        if name in overrides:
+            d["parameter_overrides"] = list(overrides[name])
+        return d
+
+    monitor = MonitorNode(**kw("monitor"))
+    nodes = [monitor]
+    try:
+        use_synth = monitor.synthetic if synthetic is None else synthetic
+        use_record = monitor.record if record is None else record
+        if use_synth:
+            nodes.append(SyntheticHeaveNode(**kw("synthetic_heave")))
+        nodes.append(HeaveEstimatorNode(**kw("heave_estimator")))
+        nodes.append(StabilityNode(**kw("stability")))
+        nodes.append(SimulatorNode(**kw("simulator")))
+        nodes.append(AlarmNode(**kw("alarm")))
+        if use_record:
+            from .record import RecorderNode
+            nodes.append(RecorderNode(**kw("record")))
+    except Exception:
+        for n in reversed(nodes):
+            n.destroy_node()
+        raise
+    return nodes
+
+
+def main(args=None) -> int:
+    import rclpy
+    from rclpy.executors import (ExternalShutdownException, MultiThreadedExecutor,
+                                 SingleThreadedExecutor)
+
+    rclpy.init(args=c.with_default_params(sys.argv if args is None else args))
+    nodes = []
+    try:
+        try:
+            nodes = build_suite()
+        except Exception as exc:
+            rclpy.logging.get_logger("riser_monitor").fatal(f"monitor refused to start: {exc}")
+            return 1
+        multi = nodes[0].executor_kind == "multi"
+        executor = MultiThreadedExecutor() if multi else SingleThreadedExecutor()
+        for n in nodes:
+            executor.add_node(n)
+        nodes[0].get_logger().info(
+            f"monitor: {len(nodes)} nodes in one {'multi' if multi else 'single'}-threaded "
+            f"executor, namespace {nodes[0].get_namespace()}")
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        for n in reversed(nodes):
+            n.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,650 @@
+"""Nonlinear finite-difference riser simulator (paper section 4.1, eqs. 1, 4, 5, 20, 21).
+
+Model (eq. 1, dimensional; z DOWN from the top, w transverse deflection [m])::
+
+    M w_tt + mu A1 w_t + (rho_f D_o A2 / 2) |w_t| w_t + EI w_zzzz - d/dz( T_e(z,t) w_z ) = 0,
+    T_e(z, t) = T_0(z) + T_d(z, t),   T_0(z) = W_a (f L - z),
+
+with hinged ends (eqs. 3/5): w = w_zz = 0 at z = 0 and z = L.  Heave h(t) is positive UP, so
+for the paper's inextensible riser T_d = k h(t) (eq. 2 writes -k a sin(Omega t) with heave
+counted down: half a period of phase).  T_d comes ONLY from the tension seam
+(``tension_model_for(params).axial_state_space``): x' = A x + b h, T_d = C x + D h.
+
+Discretization (the paper's: second-order central differences, S segments, S + 1 nodes
+z_j = j dz, one dummy node at each end):
+
+* bending: EI (w_{j-2} - 4 w_{j-1} + 6 w_j - 4 w_{j+1} + w_{j+2}) / dz^4, with the dummy
+  nodes w_{-1} = -w_1 and w_{S+1} = -w_{S-1} (w'' = 0 at the hinges) and w_0 = w_S = 0;
+* tension, conservative form (T_d may vary with depth for the extensible model):
+  [T_{j+1/2} (w_{j+1} - w_j) - T_{j-1/2} (w_j - w_{j-1})] / dz^2, T at the half nodes.
+
+The semi-discrete system is  w'' = a(w, t) - c w' - q |w'| w'  with  c = mu A1 / M  and
+q = rho_f D_o A2 / (2 M), and ``a`` symmetric-operator linear in w.
+
+Time stepping, scheme ``"verlet"`` (default): Strang splitting of the drag from the
+conservative part,
+
+    D(dt/2) o V(dt) o D(dt/2),
+
+where D is the EXACT flow of v' = -c v - q |v| v (closed form,
+v(t) = v0 e^{-ct} / (1 + (q/c) |v0| (1 - e^{-ct})), unconditionally stable) and V is the
+Stormer-Verlet (kick-drift-kick) step of w'' = a(w, t) with the forces at t_n and t_{n+1}.
+The composition is symmetric, hence second order; it costs one force evaluation per step.
+Stability: Verlet needs dt < 2 / omega_max, with omega_max^2 bounded (Gershgorin) by
+16 EI / (M dz^4) + 4 T_max / (M dz^2).  At S = 400 (dz = 5 m) with the Table 1 riser the
+bending part is 3.0e3 s^-2 and the tension part 2.2e3 s^-2 (static top tension), so
+omega_max ~ 72 rad/s and dt_max ~ 0.028 s; S = 800 gives ~0.008 s (the bending term
+scales with dz^-4).  The default step is ``cfl`` (0.5) times the limit computed with
+the top tension raised by k * ``design_heave_m`` (2 a_c = 20 m); a chunk whose heave
+exceeds that gets a smaller step automatically.
+
+The axial states (extensible model: modes up to ~10^2 rad/s) are advanced EXACTLY for a
+piecewise-linear heave between step times (first-order-hold discretization with a matrix
+exponential), so their eigenfrequencies never limit the step.
+
+Output: bending stress sigma_b = E w'' D_o / 2 (eq. 21); the model's small-rotation validity
+limit (w_z)^2 <= 0.2 (section 4.1) is kept as a sticky flag; the simulator keeps running.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+from scipy.linalg import expm
+
+from .params import RiserParams
+from .tension import tension_model_for
+
+try:  # numba is optional: the numpy scheme gives the same numbers, slower
+    import numba
+    _HAVE_NUMBA = True
+except ImportError:  # pragma: no cover
+    _HAVE_NUMBA = False
+
+#: Small-rotation limit of eq. (4): (dw/dz)^2 above this is outside the model (section 4.1).
+VALIDITY_SLOPE_SQUARED = 0.2
+#: Initial amplitude of eq. (20): eta_hat = w / L.
+DEFAULT_INITIAL_AMPLITUDE = 0.01
+
+SCHEMES: dict[str, type] = {}
+
+
+def add_scheme(name: str):
+    """Register a time-stepping kernel class under ``name`` (dedalus-style registry)."""
+    def deco(cls):
+        cls.name = name
+        SCHEMES[name] = cls
+        return cls
+    return deco
+
+
+# ---------------------------------------------------------------------------------------
+# spatial operator (built once)
+# ---------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Discretization:
+    """Constants of the semi-discrete system for one riser and S segments (SI units)."""
+
+    params: RiserParams
+    segments: int
+    z_m: np.ndarray            # (S+1,) node depths [m]
+    z_half_m: np.ndarray       # (S,) half-node depths z_{j+1/2} [m]
+    dz_m: float                # segment length L / S [m]
+    t0_half_n: np.ndarray      # (S,) static tension T_0 at the half nodes [N]
+    bend_coef: float           # EI / (M dz^4) [1/s^2]
+    tens_coef: float           # 1 / (M dz^2) [1/(kg m)]
+    lin_damp: float            # c = mu A1 / M [1/s]
+    quad_damp: float           # q = rho_f D_o A2 / (2 M) [1/m]
+    ss_a: np.ndarray           # axial state space (tension seam) at the half nodes
+    ss_b: np.ndarray
+    ss_c: np.ndarray
+    ss_d: np.ndarray
+
+    @classmethod
+    def build(cls, params: RiserParams, segments: int) -> "Discretization":
+        if isinstance(segments, bool) or not isinstance(segments, (int, np.integer)) or segments < 4:
+            raise ValueError(f"segments must be an integer >= 4, got {segments!r}")
+        S = int(segments)
+        L = params.length_m
+        dz = L / S
+        z = np.linspace(0.0, L, S + 1)
+        zh = (np.arange(S) + 0.5) * dz
+        ss = tension_model_for(params).axial_state_space(zh)
+        M = params.mass_per_length_kg_m
+        return cls(params=params, segments=S, z_m=z, z_half_m=zh, dz_m=dz,
+                   t0_half_n=np.asarray(params.static_tension_n(zh), dtype=float),
+                   bend_coef=params.bending_stiffness_n_m2 / (M * dz**4),
+                   tens_coef=1.0 / (M * dz**2),
+                   lin_damp=params.linear_damping_per_s, quad_damp=params.quadratic_damping_per_m,
+                   ss_a=np.ascontiguousarray(ss.a, dtype=float),
+                   ss_b=np.ascontiguousarray(ss.b, dtype=float),
+                   ss_c=np.ascontiguousarray(ss.c, dtype=float),
+                   ss_d=np.ascontiguousarray(ss.d, dtype=float))
+
+    @property
+    def n_axial_states(self) -> int:
+        return int(self.ss_a.shape[0])
+
+    def tension_half_n(self, x: np.ndarray, heave_m: float) -> np.ndarray:
+        """T_e = T_0 + T_d at the half nodes [N] for axial state x and heave h."""
+        td = self.ss_d * heave_m
+        if self.n_axial_states:
+            td = td + self.ss_c @ x
+        return self.t0_half_n + td
+
+    def omega_max_bound(self, tension_max_n: float) -> float:
+        """Gershgorin bound on the highest frequency of the undamped system [rad/s]."""
+        return math.sqrt(16.0 * self.bend_coef + 4.0 * abs(tension_max_n) * self.tens_coef)
+
+    def stiffness_matrix_banded(self, tension_half_n: np.ndarray) -> np.ndarray:
+        """K / M (interior nodes 1..S-1) in scipy's symmetric banded 'upper' form (3 rows).
+
+        K w = EI w'''' - (T w')' discretized as above; symmetric, so eigvalsh_banded applies.
+        """
+        S = self.segments
+        n = S - 1
+        b4 = self.bend_coef
+        tc = self.tens_coef
+        T = np.asarray(tension_half_n, dtype=float)
+        main = np.full(n, 6.0 * b4)
+        main[0] -= b4          # dummy node w_{-1} = -w_1
+        main[-1] -= b4         # dummy node w_{S+1} = -w_{S-1}
+        main += tc * (T[:-1] + T[1:])
+        off1 = -4.0 * b4 - tc * T[1:-1]
+        off2 = np.full(n - 2, b4)
+        ab = np.zeros((3, n))
+        ab[2, :] = main
+        ab[1, 1:] = off1
+        ab[0, 2:] = off2
+        return ab
+
+
+def reference_acceleration(disc: Discretization, w: np.ndarray, tension_half_n: np.ndarray) -> np.ndarray:
+    """Readable numpy version of the conservative force a(w, t) / M at all S+1 nodes [m/s^2]."""
+    S = disc.segments
+    g = np.empty(S + 3)                      # ghost-padded: g[k] = w_{k-1}
+    g[1:-1] = w
+    g[1] = 0.0
+    g[-2] = 0.0
+    g[0] = -w[1]
+    g[-1] = -w[S - 1]
+    d4 = g[:-4] - 4 * g[1:-3] + 6 * g[2:-2] - 4 * g[3:-1] + g[4:]     # nodes 1..S-1
+    flux = tension_half_n * np.diff(g[1:-1])                           # T_{j+1/2}(w_{j+1}-w_j)
+    acc = np.zeros(S + 1)
+    acc[1:S] = -disc.bend_coef * d4 + disc.tens_coef * (flux[1:] - flux[:-1])
+    return acc
+
+
+def reference_rhs(disc: Discretization, heave: Callable[[float], float]):
+    """f(t, y) of the first-order semi-discrete system, y = [w_1..w_{S-1}, v_1..v_{S-1}, x].
+
+    The same system the fast stepper integrates, written plainly, for scipy's solvers.
+    """
+    S = disc.segments
+    n = S - 1
+    ns = disc.n_axial_states
+    c, q = disc.lin_damp, disc.quad_damp
+    w = np.zeros(S + 1)
+
+    def rhs(t, y):
+        w[1:S] = y[:n]
+        v = y[n:2 * n]
+        x = y[2 * n:]
+        h = float(heave(t))
+        acc = reference_acceleration(disc, w, disc.tension_half_n(x, h))[1:S]
+        out = np.empty_like(y)
+        out[:n] = v
+        out[n:2 * n] = acc - c * v - q * np.abs(v) * v
+        if ns:
+            out[2 * n:] = disc.ss_a @ x + disc.ss_b * h
+        return out
+
+    return rhs
+
+
+def axial_hold_matrices(a: np.ndarray, b: np.ndarray, dt: float):
+    """Exact first-order-hold discretization of x' = A x + b h(t) over one step dt.
+
+    x_{n+1} = Phi x_n + g0 h_n + g1 h_{n+1} for h linear between t_n and t_{n+1}.
+    """
+    n = a.shape[0]
+    if n == 0:
+        return np.zeros((0, 0)), np.zeros(0), np.zeros(0)
+    big = np.zeros((n + 2, n + 2))
+    big[:n, :n] = a * dt
+    big[:n, n] = b * dt
+    big[n, n + 1] = 1.0
+    e = expm(big)
+    phi = e[:n, :n]
+    gam1 = e[:n, n]          # integral of e^{A s} b over the step (zero-order hold)
+    gam2 = e[:n, n + 1]      # integral weighted by the ramp
+    g1 = gam2
+    g0 = gam1 - gam2
+    return np.ascontiguousarray(phi), np.ascontiguousarray(g0), np.ascontiguousarray(g1)
+
+
+# ---------------------------------------------------------------------------------------
+# kernels
+# ---------------------------------------------------------------------------------------
+def _verlet_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, ssc, ssd, phi, g0, g1,
+                     damp_e, damp_q, damp_e2, damp_q2, peak_w, peak_curv, state, probes, rec_every,
+                     rec_out, prof_every, prof_out, td_bottom_out, e_in):
+    """n Strang-split Verlet steps, D(dt/2) V(dt) D(dt/2) each.
+
+    Between two steps the two half drag flows are applied as one exact D(dt) (the flow is
+    autonomous, so D(dt/2) D(dt/2) = D(dt)): (damp_e, damp_q) are the half-step factors,
+    (damp_e2, damp_q2) the full-step ones.  w, v, acc: (S+1,) updated in place; acc must hold
+    a(w) at h[0] on entry; v is the velocity at the chunk's start/end time.
+    h: (nsteps+1,) heave at the step times.  ``state`` = [max_slope2_since_reset, slope2_now]
+    (raw (w_{j+1} - w_j)^2).  e_in: (S,) accumulates 0.5 (T_d(t_{n+1}) - T_d(t_n)) (w_{j+1} - w_j)^2
+    per half node (work of the tension fluctuation, eq. 1 multiplied by w_t, times dz^2).
+    """
+    S = w.shape[0] - 1
+    ns = x.shape[0]
+    th = np.empty(S)
+    thp = np.empty(S)
+    xn = np.empty(ns)
+    for j in range(S):
+        t = t0h[j] + ssd[j] * h[0]
+        for a_ in range(ns):
+            t += ssc[j, a_] * x[a_]
+        thp[j] = t
+    nrec = 0
+    nprof = 0
+    slope2max = state[0]
+    half = 0.5 * dt
+    s2now = state[1]
+    for i in range(nsteps):
+        de = damp_e if i == 0 else damp_e2
+        dq = damp_q if i == 0 else damp_q2
+        # drag flow, kick, drift
+        for j in range(1, S):
+            vj = v[j] * de / (1.0 + dq * abs(v[j])) + half * acc[j]
+            v[j] = vj
+            w[j] += dt * vj
+        # axial state (exact first-order hold) and tension at t_{i+1}
+        hn = h[i + 1]
+        if ns > 0:
+            for a_ in range(ns):
+                sacc = g0[a_] * h[i] + g1[a_] * hn
+                for b_ in range(ns):
+                    sacc += phi[a_, b_] * x[b_]
+                xn[a_] = sacc
+            for a_ in range(ns):
+                x[a_] = xn[a_]
+            for j in range(S):
+                t = t0h[j] + ssd[j] * hn
+                for a_ in range(ns):
+                    t += ssc[j, a_] * x[a_]
+                th[j] = t
+        else:
+            for j in range(S):
+                th[j] = t0h[j] + ssd[j] * hn
+        # force at the new position; dummy nodes w_{-1} = -w_1, w_{S+1} = -w_{S-1}
+        acc[1] = (-b4 * (-w[1] - 4.0 * w[0] + 6.0 * w[1] - 4.0 * w[2] + w[3])
+                  + tc * (th[1] * (w[2] - w[1]) - th[0] * (w[1] - w[0])))
+        for j in range(2, S - 1):
+            acc[j] = (-b4 * (w[j - 2] - 4.0 * w[j - 1] + 6.0 * w[j] - 4.0 * w[j + 1] + w[j + 2])
+                      + tc * (th[j] * (w[j + 1] - w[j]) - th[j - 1] * (w[j] - w[j - 1])))
+        k = S - 1
+        acc[k] = (-b4 * (w[k - 2] - 4.0 * w[k - 1] + 6.0 * w[k] - 4.0 * w[k + 1] - w[k])
+                  + tc * (th[k] * (w[k + 1] - w[k]) - th[k - 1] * (w[k] - w[k - 1])))
+        # kick; running maxima
+        for j in range(1, S):
+            v[j] += half * acc[j]
+            peak_w[j] = max(peak_w[j], abs(w[j]))
+            peak_curv[j] = max(peak_curv[j], abs(w[j + 1] - 2.0 * w[j] + w[j - 1]))
+        s2now = 0.0
+        for j in range(S):
+            d = w[j + 1] - w[j]
+            d2 = d * d
+            s2now = max(s2now, d2)
+            e_in[j] += 0.5 * (th[j] - thp[j]) * d2
+            thp[j] = th[j]
+        slope2max = max(slope2max, s2now)
+        if rec_every > 0 and (i + 1) % rec_every == 0 and nrec < rec_out.shape[0]:
+            npr = probes.shape[0]
+            for p in range(npr):
+                vp = v[probes[p]]
+                rec_out[nrec, p] = w[probes[p]]
+                rec_out[nrec, npr + p] = vp * damp_e / (1.0 + damp_q * abs(vp))   # v at t_{i+1}
+            td_bottom_out[nrec] = th[S - 1] - t0h[S - 1]
+            nrec += 1
+        if prof_every > 0 and (i + 1) % prof_every == 0 and nprof < prof_out.shape[0]:
+            for j in range(S + 1):
+                prof_out[nprof, j] = w[j]
+            nprof += 1
+    # closing half drag flow: v at the chunk's end time
+    for j in range(1, S):
+        v[j] = v[j] * damp_e / (1.0 + damp_q * abs(v[j]))
+    state[0] = slope2max
+    state[1] = s2now
+    return slope2max
+
+
+if _HAVE_NUMBA:
+    _verlet_steps_nb = numba.njit(cache=True, fastmath=False)(_verlet_steps_py)
+else:  # pragma: no cover
+    _verlet_steps_nb = _verlet_steps_py
+
+
+@add_scheme("verlet")
+class VerletScheme:
+    """Strang-split drag (exact) + Stormer-Verlet, numba-compiled (see module docstring)."""
+
+    kernel = staticmethod(_verlet_steps_nb)
+
+
+@add_scheme("verlet_python")
+class VerletPythonScheme:
+    """The same algorithm run by the Python interpreter (reference for the compiled kernel; slow)."""
+
+    kernel = staticmethod(_verlet_steps_py)
+
+
+# ---------------------------------------------------------------------------------------
+# heave input
+# ---------------------------------------------------------------------------------------
+def heave_at_times(heave_m, t0: float, duration_s: float, times: np.ndarray) -> np.ndarray:
+    """Heave [m] at ``times`` from a callable h(t_abs), or samples equally spaced over
+    [t0, t0 + duration] inclusive (linear interpolation), or a single value (held)."""
+    if callable(heave_m):
+        try:
+            out = np.asarray(heave_m(times), dtype=float)
+            if out.shape != times.shape:
+                raise ValueError
+        except Exception:
+            out = np.array([float(heave_m(float(t))) for t in times])
+    else:
+        arr = np.asarray(heave_m, dtype=float)
+        if arr.ndim == 0 or arr.size == 1:
+            out = np.full(times.shape, float(arr.reshape(-1)[0]))
+        elif arr.ndim != 1:
+            raise ValueError(f"heave_m must be a callable, a number or a 1-D array, got shape {arr.shape}")
+        else:
+            ts = np.linspace(t0, t0 + duration_s, arr.size)
+            out = np.interp(times, ts, arr)
+    if not np.all(np.isfinite(out)):
+        raise ValueError("heave_m contains non-finite values")
+    return out
+
+
+# ---------------------------------------------------------------------------------------
+# simulator
+# ---------------------------------------------------------------------------------------
+class RiserSimulator:
+    """Incremental time-domain simulator of eq. (1) with hinged ends (eq. 5).
+
+    Create once, then ``advance(duration_s, heave_m)`` repeatedly; read the current profile
+    (deflection, velocity, curvature, bending stress, dynamic tension) at any time.  The
+    state after chunked advances equals one long advance when the chunk lengths are whole
+    multiples of ``dt_s`` (otherwise each chunk is split into equal steps no longer than the
+    default step, a difference of the scheme's O(dt^2) error).
+    """
+
+    def __init__(self, params: RiserParams, segments: int = 400, scheme: str = "verlet",
+                 initial_amplitude: float = DEFAULT_INITIAL_AMPLITUDE, *, dt_s: float | None = None,
+                 cfl: float = 0.5, design_heave_m: float | None = None):
+        if scheme not in SCHEMES:
+            raise ValueError(f"scheme must be one of {sorted(SCHEMES)}, got {scheme!r}")
+        if not (0.0 < cfl <= 0.95):
+            raise ValueError(f"cfl must be in (0, 0.95], got {cfl!r}")
+        if not math.isfinite(initial_amplitude):
+            raise ValueError(f"initial_amplitude must be finite, got {initial_amplitude!r}")
+        self.params = params
+        self.scheme = scheme
+        self._kernel = SCHEMES[scheme].kernel
+        self.disc = Discretization.build(params, segments)
+        self.initial_amplitude = float(initial_amplitude)
+        self.cfl = float(cfl)
+        self.design_heave_m = (2.0 * params.critical_amplitude_m if design_heave_m is None
+                               else float(design_heave_m))
+        d = self.disc
+        self._td_gain = float(np.max(np.abs(d.ss_d))) if d.ss_d.size else params.k_n_m
+        self._td_factor = 1.0 if d.n_axial_states == 0 else 2.0
+        self.dt_stable_s = self._dt_stable_for(self.design_heave_m)
+        if dt_s is None:
+            self.dt_s = self.cfl * self.dt_stable_s
+        else:
+            if not (0.0 < dt_s < self.dt_stable_s):
+                raise ValueError(f"dt_s must be in (0, {self.dt_stable_s:.4g}) s (Verlet limit), got {dt_s!r}")
+            self.dt_s = float(dt_s)
+        self._hold_cache: dict = {}
+        self.reset()
+
+    # ---- setup --------------------------------------------------------------------
+    def _dt_stable_for(self, heave_abs_max_m: float) -> float:
+        tmax = float(np.max(np.abs(self.disc.t0_half_n))) + self._td_factor * self._td_gain * heave_abs_max_m
+        return 2.0 / self.disc.omega_max_bound(tmax)
+
+    def reset(self) -> None:
+        """Back to eq. (20): w = eta_hat L sin(pi z / L), w_t = 0, t = 0; peaks and flag cleared."""
+        d = self.disc
+        S = d.segments
+        self.time_s = 0.0
+        self._w = self.initial_amplitude * self.params.length_m * np.sin(np.pi * d.z_m / self.params.length_m)
+        self._w[0] = 0.0
+        self._w[S] = 0.0
+        self._v = np.zeros(S + 1)
+        self._acc = np.zeros(S + 1)
+        self._x = np.zeros(d.n_axial_states)
+        self._heave_now = 0.0
+        self._state = np.zeros(2)
+        self._validity = False
+        self._state[1] = self._slope2_now()
+        self._state[0] = self._state[1]
+        self.reset_peaks()
+
+    def reset_peaks(self) -> None:
+        """Restart the running maxima (deflection, curvature) from the current state."""
+        self._peak_w = np.abs(self._w).copy()
+        self._peak_curv = np.abs(self._curv_raw())
+        self._state[0] = self._state[1]
+        self._e_in = np.zeros(self.disc.segments)
+
+    def _curv_raw(self) -> np.ndarray:
+        w = self._w
+        c = np.zeros_like(w)
+        c[1:-1] = w[2:] - 2.0 * w[1:-1] + w[:-2]
+        return c
+
+    def _slope2_now(self) -> float:
+        """max (w_{j+1} - w_j)^2 (raw, not divided by dz^2), the kernel's unit."""
+        return float(np.max(np.diff(self._w) ** 2))
+
+    # ---- stepping -----------------------------------------------------------------
+    def _hold(self, dt):
+        key = float(dt)
+        if key not in self._hold_cache:
+            if len(self._hold_cache) > 64:
+                self._hold_cache.clear()
+            self._hold_cache[key] = axial_hold_matrices(self.disc.ss_a, self.disc.ss_b, key)
+        return self._hold_cache[key]
+
+    def plan_steps(self, duration_s: float, heave_abs_max_m: float = 0.0) -> tuple[int, float]:
+        """(number of steps, step [s]) this simulator uses for a chunk of ``duration_s``."""
+        dt_max = self.dt_s
+        if heave_abs_max_m > self.design_heave_m:
+            dt_max = min(dt_max, self.cfl * self._dt_stable_for(heave_abs_max_m))
+        n = max(1, int(math.ceil(duration_s / dt_max * (1.0 - 1e-9))))
+        return n, duration_s / n
+
+    def advance(self, duration_s: float, heave_m) -> None:
+        """Advance by ``duration_s`` under heave h (positive up, m).
+
+        ``heave_m``: a callable h(t_abs_s) -> m (vectorized or scalar), a 1-D array of samples
+        equally spaced over [t, t + duration_s] inclusive of both ends (linear interpolation),
+        or a single number (held constant).
+        """
+        self._advance(duration_s, heave_m)
+
+    def advance_recorded(self, duration_s: float, heave_m, probe_depths_m=(), record_every: int = 0,
+                         profile_every: int = 0, n_steps: int | None = None):
+        """As ``advance`` and also record, every ``record_every`` steps, w and w_t at the nodes
+        nearest ``probe_depths_m`` and T_d at the bottom half node, and every ``profile_every``
+        steps the whole deflection profile.
+
+        Returns dict(time_s, deflection_m (n, P), velocity_m_s (n, P), td_bottom_n (n,),
+        profile_time_s, profiles_m (m, S+1), probe_nodes).
+        """
+        return self._advance(duration_s, heave_m, probe_depths_m, record_every, profile_every, n_steps)
+
+    def _advance(self, duration_s, heave_m, probe_depths_m=(), record_every=0, profile_every=0,
+                 n_steps=None):
+        if not (isinstance(duration_s, (int, float, np.floating)) and math.isfinite(duration_s)
+                and duration_s > 0):
+            raise ValueError(f"duration_s must be a finite number > 0, got {duration_s!r}")
+        d = self.disc
+        t0 = self.time_s
+        if n_steps is None:
+            # plan with the nominal step, check the heave, re-plan if it is larger than designed
+            n, dt = self.plan_steps(duration_s)
+            times = t0 + dt * np.arange(n + 1)
+            h = heave_at_times(heave_m, t0, duration_s, times)
+            hmax = float(np.max(np.abs(h)))
+            if hmax > self.design_heave_m:
+                n, dt = self.plan_steps(duration_s, hmax)
+                times = t0 + dt * np.arange(n + 1)
+                h = heave_at_times(heave_m, t0, duration_s, times)
+        else:
+            n = int(n_steps)
+            dt = duration_s / n
+            times = t0 + dt * np.arange(n + 1)
+            h = heave_at_times(heave_m, t0, duration_s, times)
+            if dt >= self._dt_stable_for(float(np.max(np.abs(h)))):
+                raise ValueError(f"n_steps={n} gives dt={dt:.4g} s beyond the Verlet limit")
+        phi, g0, g1 = self._hold(dt)
+        c, q = d.lin_damp, d.quad_damp
+        damp_e = math.exp(-0.5 * c * dt)
+        damp_q = q * (1.0 - damp_e) / c if c > 0 else 0.5 * q * dt
+        damp_e2 = math.exp(-c * dt)
+        damp_q2 = q * (1.0 - damp_e2) / c if c > 0 else q * dt
+        # force at the current state with this chunk's first heave sample
+        self._acc[:] = reference_acceleration(d, self._w, d.tension_half_n(self._x, float(h[0])))
+        probes = np.array([int(round(zd / d.dz_m)) for zd in probe_depths_m], dtype=np.int64)
+        probes = np.clip(probes, 0, d.segments)
+        nrec = n // record_every if record_every > 0 else 0
+        nprof = n // profile_every if profile_every > 0 else 0
+        rec = np.zeros((nrec, 2 * probes.size))
+        tdb = np.zeros(nrec)
+        prof = np.zeros((nprof, d.segments + 1))
+        self._kernel(self._w, self._v, self._acc, self._x, h, dt, n, d.bend_coef, d.tens_coef,
+                     d.t0_half_n, d.ss_c, d.ss_d, phi, g0, g1, damp_e, damp_q, damp_e2, damp_q2, self._peak_w,
+                     self._peak_curv, self._state, probes, int(record_every), rec,
+                     int(profile_every), prof, tdb, self._e_in)
+        self.time_s = t0 + duration_s
+        self._heave_now = float(h[-1])
+        if self._state[0] > VALIDITY_SLOPE_SQUARED * d.dz_m**2:
+            self._validity = True
+        if not np.all(np.isfinite(self._w)):
+            raise FloatingPointError(f"simulation diverged at t = {self.time_s:.3f} s (dt = {dt:.4g} s)")
+        if record_every or profile_every:
+            npr = probes.size
+            return {"time_s": t0 + dt * record_every * np.arange(1, nrec + 1) if nrec else np.zeros(0),
+                    "deflection_m": rec[:, :npr], "velocity_m_s": rec[:, npr:], "td_bottom_n": tdb,
+                    "profile_time_s": (t0 + dt * profile_every * np.arange(1, nprof + 1)
+                                       if nprof else np.zeros(0)),
+                    "profiles_m": prof, "probe_nodes": probes, "dt_s": dt}
+        return None
+
+    # ---- read-out -----------------------------------------------------------------
+    @property
+    def segments(self) -> int:
+        return self.disc.segments
+
+    @property
+    def z_m(self) -> np.ndarray:
+        """Node depths, z = 0 at the top, z = L at the sea bed [m] (S+1 nodes)."""
+        return self.disc.z_m.copy()
+
+    @property
+    def deflection_m(self) -> np.ndarray:
+        return self._w.copy()
+
+    @property
+    def velocity_m_s(self) -> np.ndarray:
+        return self._v.copy()
+
+    @property
+    def curvature_per_m(self) -> np.ndarray:
+        """w'' at the nodes (central differences; 0 at the hinges by eq. 5) [1/m]."""
+        return self._curv_raw() / self.disc.dz_m**2
+
+    @property
+    def bending_stress_pa(self) -> np.ndarray:
+        """sigma_b = E w'' D_o / 2 (eq. 21), signed, at the nodes [Pa]."""
+        p = self.params
+        return p.youngs_modulus_pa * self.curvature_per_m * p.outer_diameter_m / 2.0
+
+    @property
+    def max_slope_squared(self) -> float:
+        """max over the riser of (dw/dz)^2 now (segment differences) [-]."""
+        return float(self._state[1]) / self.disc.dz_m**2
+
+    @property
+    def validity_exceeded(self) -> bool:
+        """True once (dw/dz)^2 > 0.2 anywhere at any step since the last reset() (sticky)."""
+        return bool(self._validity)
+
+    @property
+    def peak_deflection_m(self) -> float:
+        """max |w| over the riser and over time since start / reset_peaks() [m]."""
+        return float(np.max(self._peak_w))
+
+    @property
+    def peak_deflection_profile_m(self) -> np.ndarray:
+        """max |w| over time at each node since start / reset_peaks() [m]."""
+        return self._peak_w.copy()
+
+    @property
+    def peak_bending_stress_pa(self) -> float:
+        """max |sigma_b| over the riser and over time since start / reset_peaks() [Pa]."""
+        return float(np.max(self.peak_bending_stress_profile_pa))
+
+    @property
+    def peak_bending_stress_profile_pa(self) -> np.ndarray:
+        p = self.params
+        return self._peak_curv / self.disc.dz_m**2 * p.youngs_modulus_pa * p.outer_diameter_m / 2.0
+
+    @property
+    def peak_slope_squared(self) -> float:
+        """max (dw/dz)^2 since start / reset_peaks() [-]."""
+        return float(self._state[0]) / self.disc.dz_m**2
+
+    @property
+    def tension_work_profile_j_m(self) -> np.ndarray:
+        """Work done by the tension fluctuation since start / reset_peaks(), per metre, at the
+        half nodes [J/m]: integral of (1/2) dT_d/dt (dw/dz)^2 dt (energy balance of eq. 1)."""
+        return self._e_in / self.disc.dz_m**2
+
+    @property
+    def heave_m(self) -> float:
+        """Heave at the current time (last sample used) [m]."""
+        return self._heave_now
+
+    @property
+    def dynamic_tension_n(self) -> np.ndarray:
+        """T_d at the nodes now [N] (half-node values averaged; end nodes take the end half node)."""
+        d = self.disc
+        th = d.tension_half_n(self._x, self._heave_now) - d.t0_half_n
+        out = np.empty(d.segments + 1)
+        out[1:-1] = 0.5 * (th[1:] + th[:-1])
+        out[0] = th[0]
+        out[-1] = th[-1]
+        return out
+
+    @property
+    def effective_tension_n(self) -> np.ndarray:
+        """T_e = T_0 + T_d at the nodes now [N]."""
+        return self.params.static_tension_n(self.disc.z_m) + self.dynamic_tension_n
+
+
+def compile_kernel() -> float:
+    """Compile (or load from cache) the numba kernel; returns the seconds it took."""
+    t = time.perf_counter()
+    sim = RiserSimulator(RiserParams(), segments=8)
+    sim.advance(sim.dt_s * 2, 0.0)
+    return time.perf_counter() - t

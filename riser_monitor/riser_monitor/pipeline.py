@@ -1,0 +1,434 @@
+"""The whole monitor chain as plain Python (no rclpy): heave -> estimate -> stability -> state -> alarm.
+
+The ROS nodes (``riser_monitor.nodes``) wrap exactly these stages, one stage per node, and the
+offline bag analysis (issue 6) runs :class:`MonitorPipeline` on a recorded heave topic, so a
+replayed event gets the same verdicts live and offline.  Everything runs on DATA time (the
+heave stamps): deterministic, and as fast as the CPU allows.
+
+Stages
+------
+:class:`EstimatorStage`   screens samples, fits the sliding window every ``estimate_period_s``
+                          (physics/heave.py).
+:class:`StabilityStage`   looks the Floquet map, the critical set-down and (when present) the
+                          equilibrium map up at the heave point (physics/assessment.py).
+:class:`SimulatorStage`   drives the nonlinear finite-difference riser (physics/fdm.py) with the
+                          MEASURED, screened heave samples, plus the look-ahead.
+:class:`AlarmLogic`       policy and hysteresis (physics/alarm_logic.py).
+
+Usage::
+
+    pipe = MonitorPipeline(RiserParams(), MonitorConfig())
+    for t, h in samples:
+        for out in pipe.push_heave(t, h):
+            ...   # HeaveEstimate | StabilityResult | RiserStateSummary | AlarmOutput
+    pipe.tick(now_s)   # data time passes without samples (sensor stopped): STALE
+"""
+from __future__ import annotations
+
+import copy
+import math
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .physics.alarm_logic import AlarmLogic, AlarmOutput, AlarmPolicy
+from .physics.assessment import (LookAhead, RiserStateSummary, StabilityResult, assess_stability,
+                                 look_ahead_from_map)
+from .physics.gridstore import GridMap, MapMismatchError
+from .physics.heave import HeaveEstimate, HeaveEstimatorConfig, HeaveWindow, harmonic_share
+from .physics.params import RiserParams
+from .physics.regime import Regime
+
+HEAVE_POINTS = ("auto", "harmonic", "spectral")
+LOOKAHEADS = ("auto", "map", "forward", "none")
+
+
+@dataclass(frozen=True, kw_only=True)
+class MonitorConfig:
+    """Settings of the monitor chain (SI units); ROS parameters map onto these one to one."""
+
+    estimator: HeaveEstimatorConfig = field(default_factory=HeaveEstimatorConfig)
+    alarm: AlarmPolicy = field(default_factory=AlarmPolicy)
+    estimate_period_s: float = 1.0      # [s] data time between estimates (and alarm updates)
+    heave_point: str = "auto"           # which (a, Omega) is looked up: harmonic fit, spectral, auto
+    min_harmonic_fraction: float = 0.5  # [-] auto: harmonic fit when R^2 >= this, else spectral
+    floquet_map_path: str = ""          # "" -> the shipped map matching the riser
+    equilibrium_map_path: str = ""      # "" -> the shipped one if present
+    use_equilibrium_map: bool = True    # [-]
+    simulate: bool = True               # [-] run the real-time nonlinear simulator
+    state_period_s: float = 1.0         # [s] data time between simulator advances / states
+    segments: int = 400                 # [-] finite-difference segments S (paper section 4.1)
+    initial_amplitude: float = 1.0e-5   # [-] eta_hat of eq. (20): seed w = eta_hat L sin(pi z/L)
+    stations: int = 101                 # [-] depth stations published in RiserState
+    subtract_mean: bool = True          # [-] drive the model with heave minus the estimated mean
+    max_bridge_s: float = 30.0          # [s] longer sample gaps restart the heave buffer
+    lookahead: str = "auto"             # equilibrium map, forward run, auto (map else forward), none
+    lookahead_horizon_s: float = 600.0  # [s] forward run length (prediction = peak of its 2nd half)
+    lookahead_period_s: float = 60.0    # [s] data time between forward runs
+
+    def __post_init__(self):
+        for name in ("estimate_period_s", "state_period_s", "max_bridge_s",
+                     "lookahead_horizon_s", "lookahead_period_s", "initial_amplitude"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
+        if self.heave_point not in HEAVE_POINTS:
+            raise ValueError(f"heave_point must be one of {HEAVE_POINTS}, got {self.heave_point!r}")
+        if self.lookahead not in LOOKAHEADS:
+            raise ValueError(f"lookahead must be one of {LOOKAHEADS}, got {self.lookahead!r}")
+        if not 0.0 <= self.min_harmonic_fraction <= 1.0:
+            raise ValueError("min_harmonic_fraction must lie in [0, 1]")
+        for name in ("segments", "stations"):
+            v = getattr(self, name)
+            if not isinstance(v, int) or isinstance(v, bool) or v < 4:
+                raise ValueError(f"{name} must be an integer >= 4, got {v!r}")
+
+
+# ---------------------------------------------------------------------------------------
+# maps
+# ---------------------------------------------------------------------------------------
+def load_floquet(params: RiserParams, path: str = "") -> tuple[GridMap, str]:
+    """The Floquet map for ``params`` (MapMismatchError for another riser) and its name."""
+    from .physics import stability_maps as sm
+    grid = sm.load_floquet_map(params, path or None)
+    if path:
+        return grid, Path(path).name
+    name = f"{sm.DEFAULT_MAP}.nc"
+    for spec in sm.floquet_map_specs():      # the shipped file that answered (same search)
+        if spec.params.fingerprint() == grid.fingerprint and (sm.MAPS_DIR / f"{spec.name}.nc").is_file():
+            name = f"{spec.name}.nc"
+            break
+    return grid, name
+
+
+def load_equilibrium(params: RiserParams, path: str = "") -> tuple[GridMap | None, str]:
+    """The equilibrium map for ``params`` and its name, or ``(None, why)`` when there is none.
+
+    An explicitly configured ``path`` made for another riser is refused (MapMismatchError);
+    when searching the shipped maps, maps of other risers are not used and the look-ahead
+    falls back (the answer says why).
+    """
+    if path:
+        grid = GridMap.load(path, expected=params)
+        return grid, Path(path).name
+    try:
+        from .physics.equilibrium_maps import load_equilibrium_map
+    except ImportError as exc:
+        return None, f"no equilibrium maps available ({exc})"
+    try:
+        grid = load_equilibrium_map(params)
+    except (FileNotFoundError, MapMismatchError) as exc:
+        return None, str(exc)
+    files = sorted(Path(getattr(sys.modules.get(load_equilibrium_map.__module__), "MAP_DIR", "."))
+                   .glob("equilibrium_*.nc"))
+    name = next((f.name for f in files if grid.fingerprint in f.name), _map_name(grid, ""))
+    return grid, name
+
+
+def _map_name(grid: GridMap, path: str) -> str:
+    if path:
+        return Path(path).name
+    for key in ("file_name", "name", "path", "source"):
+        if key in grid.metadata:
+            return Path(str(grid.metadata[key])).name
+    return f"{grid.kind} map {grid.fingerprint}"
+
+
+def check_map(grid: GridMap, params: RiserParams, what: str) -> None:
+    """Refuse a map computed for another riser (fingerprints differ)."""
+    if grid.fingerprint != params.fingerprint():
+        raise MapMismatchError(
+            f"{what} map was computed for another riser (fingerprint {grid.fingerprint}, "
+            f"configured riser {params.fingerprint()}, tension model {params.tension_model})")
+
+
+# ---------------------------------------------------------------------------------------
+# stages
+# ---------------------------------------------------------------------------------------
+class EstimatorStage:
+    """Screening + sliding-window fit, one estimate every ``period_s`` of data time."""
+
+    def __init__(self, config: HeaveEstimatorConfig, period_s: float):
+        self.window = HeaveWindow(config)
+        self.period_s = float(period_s)
+        self._next_s = -math.inf
+        self.latest: HeaveEstimate | None = None
+
+    def push(self, t_s: float, h_m: float) -> list:
+        """Screen a raw sample; returns the samples it made accepted."""
+        return self.window.push(t_s, h_m)
+
+    def due(self) -> bool:
+        return self.window.newest_stamp_s >= self._next_s and math.isfinite(self.window.newest_stamp_s)
+
+    def estimate(self, now_s: float | None = None) -> HeaveEstimate:
+        est = self.window.estimate(now_s)
+        base = self.window.newest_stamp_s if now_s is None else max(now_s, self.window.newest_stamp_s)
+        self._next_s = base + self.period_s
+        if not math.isfinite(est.stamp_s) and math.isfinite(self.window.newest_stamp_s):
+            # an empty window: stamp with the newest sample ever seen (never with "now", so a
+            # drained estimate does not look like fresh heave downstream)
+            est = _restamp(est, self.window.newest_stamp_s)
+        self.latest = est
+        return est
+
+
+def _restamp(est: HeaveEstimate, now_s: float) -> HeaveEstimate:
+    d = dict(est.__dict__)
+    d["stamp_s"] = now_s
+    return HeaveEstimate(**d)
+
+
+def heave_point(est: HeaveEstimate, mode: str, min_harmonic_fraction: float) -> tuple[float, float]:
+    """(a [m], Omega [rad/s]) looked up in the maps for this estimate.
+
+    ``harmonic``: the sine fit; ``spectral``: (significant amplitude 2 std = H_s/2, peak
+    frequency), the equivalent harmonic of an irregular sea; ``auto``: the harmonic fit when
+    it explains at least ``min_harmonic_fraction`` of the variance (``harmonic_share``, which
+    the HeaveEstimate message carries implicitly), else spectral.
+    """
+    share = harmonic_share(est.amplitude_m, est.significant_amplitude_m)
+    if mode == "harmonic" or (mode == "auto" and share >= min_harmonic_fraction):
+        return est.amplitude_m, est.frequency_rad_s
+    return est.significant_amplitude_m, est.peak_frequency_rad_s
+
+
+class StabilityStage:
+    """Map lookups at the estimated heave point."""
+
+    def __init__(self, params: RiserParams, floquet_map: GridMap, critical_set_down_m: float, *,
+                 equilibrium_map: GridMap | None = None, map_name: str = "",
+                 heave_point_mode: str = "auto", min_harmonic_fraction: float = 0.5):
+        check_map(floquet_map, params, "Floquet")
+        if equilibrium_map is not None:
+            check_map(equilibrium_map, params, "equilibrium")
+        self.params = params
+        self.floquet_map = floquet_map
+        self.equilibrium_map = equilibrium_map
+        self.critical_set_down_m = float(critical_set_down_m)
+        self.map_name = map_name or "floquet map"
+        self.mode = heave_point_mode
+        self.min_harmonic_fraction = float(min_harmonic_fraction)
+
+    def assess(self, est: HeaveEstimate) -> StabilityResult | None:
+        """None for an invalid estimate (nothing trustworthy to look up)."""
+        if not est.valid:
+            return None
+        a, om = heave_point(est, self.mode, self.min_harmonic_fraction)
+        return assess_stability(self.floquet_map, self.critical_set_down_m, est.stamp_s, om, a,
+                                equilibrium_map=self.equilibrium_map, map_name=self.map_name)
+
+
+class SimulatorStage:
+    """The nonlinear riser driven by measured heave samples, and the look-ahead."""
+
+    def __init__(self, params: RiserParams, config: MonitorConfig,
+                 equilibrium_map: GridMap | None = None):
+        from .physics.fdm import RiserSimulator
+
+        self.params = params
+        self.config = config
+        self.sim = RiserSimulator(params, segments=config.segments,
+                                  initial_amplitude=config.initial_amplitude)
+        S = self.sim.segments
+        self.station_index = np.unique(np.round(np.linspace(0, S, min(config.stations, S + 1)))
+                                       .astype(int))
+        self.depth_m = self.sim.z_m[self.station_index]
+        self.equilibrium_map = equilibrium_map
+        mode = config.lookahead
+        if mode == "auto":
+            mode = "map" if equilibrium_map is not None else "forward"
+        if mode == "map" and equilibrium_map is None:
+            mode = "none"
+        self.lookahead_mode = mode
+        self._t0 = math.nan                # data time of simulated time 0
+        self._tb: list = []                # buffered sample times (data time)
+        self._hb: list = []
+        self._mean_m = 0.0
+        self._next_state_s = -math.inf
+        self._next_forward_s = -math.inf
+        self.look = LookAhead()
+        self._forward = None
+
+    @property
+    def sim_data_time_s(self) -> float:
+        return self._t0 + self.sim.time_s if math.isfinite(self._t0) else -math.inf
+
+    def add_samples(self, samples) -> None:
+        for t, h in samples:
+            if not math.isfinite(self._t0):
+                self._t0 = t
+                self._tb, self._hb = [t], [h - self._mean_m]
+                continue
+            if t - self._tb[-1] > self.config.max_bridge_s:
+                # a long dropout: do not invent heave for it; hold the model still across the gap
+                now = self.sim_data_time_s
+                self._t0 += t - max(now, self._tb[-1])
+                self._tb, self._hb = [t], [h - self._mean_m]
+                continue
+            self._tb.append(t)
+            self._hb.append(h - self._mean_m)
+
+    def set_estimate(self, est: HeaveEstimate, a_m: float = math.nan,
+                     omega_rad_s: float = math.nan) -> None:
+        """A new estimate: its mean (subtracted from later samples) and the map look-ahead."""
+        if est.valid and self.config.subtract_mean and math.isfinite(est.mean_m):
+            self._mean_m = est.mean_m
+        if self.lookahead_mode == "map" and math.isfinite(a_m):
+            self.look = look_ahead_from_map(self.equilibrium_map, omega_rad_s, a_m)
+        elif self.lookahead_mode == "forward" and est.valid and est.stamp_s >= self._next_forward_s:
+            self._next_forward_s = est.stamp_s + self.config.lookahead_period_s
+            self.look = self._forward_run(est)
+
+    def due(self) -> bool:
+        return bool(self._tb) and self._tb[-1] >= self._next_state_s and \
+            self._tb[-1] > self.sim_data_time_s + 1e-9
+
+    def advance(self) -> RiserStateSummary | None:
+        """Advance the model to the newest buffered sample; returns the new state."""
+        if not self._tb:
+            return None
+        now = self.sim_data_time_s
+        t_new = self._tb[-1]
+        duration = t_new - now
+        self._next_state_s = t_new + self.config.state_period_s
+        if duration <= 1e-9:
+            return None
+        tb = np.asarray(self._tb)
+        hb = np.asarray(self._hb)
+        t0 = self._t0
+
+        def heave(t_rel):
+            return np.interp(np.asarray(t_rel) + t0, tb, hb)
+
+        self.sim.advance(duration, heave)
+        # keep the newest sample: it starts the next interpolation interval
+        self._tb, self._hb = [self._tb[-1]], [self._hb[-1]]
+        return self.summary(t_new)
+
+    def summary(self, stamp_s: float) -> RiserStateSummary:
+        sim = self.sim
+        w = sim.deflection_m
+        s = sim.bending_stress_pa
+        z = sim.z_m
+        iw = int(np.argmax(np.abs(w)))
+        js = int(np.argmax(np.abs(s)))
+        idx = self.station_index
+        look = self.look
+        return RiserStateSummary(
+            stamp_s=stamp_s, simulated_time_s=sim.time_s, heave_m=sim.heave_m,
+            depth_m=self.depth_m, deflection_m=w[idx], bending_stress_pa=s[idx],
+            max_deflection_m=float(abs(w[iw])), max_deflection_depth_m=float(z[iw]),
+            max_bending_stress_pa=float(abs(s[js])), max_bending_stress_depth_m=float(z[js]),
+            peak_deflection_m=sim.peak_deflection_m, peak_bending_stress_pa=sim.peak_bending_stress_pa,
+            max_slope_squared=sim.max_slope_squared,
+            validity_exceeded=bool(sim.validity_exceeded or look.validity_exceeded),
+            validity_limit=0.2,
+            predicted_max_deflection_m=look.max_deflection_m,
+            predicted_max_bending_stress_pa=look.max_bending_stress_pa,
+            predicted_regime=look.regime)
+
+    def _forward_run(self, est: HeaveEstimate) -> LookAhead:
+        """Faster-than-real-time run from the current state under the harmonic fit."""
+        fwd = copy.copy(self.sim)
+        for name, value in vars(self.sim).items():
+            if isinstance(value, np.ndarray):
+                setattr(fwd, name, value.copy())
+            elif isinstance(value, dict):
+                setattr(fwd, name, dict(value))
+        horizon = self.config.lookahead_horizon_s
+        t_abs0 = self.sim_data_time_s
+        t0 = fwd.time_s
+        a, om, ph, st = est.amplitude_m, est.frequency_rad_s, est.phase_rad, est.stamp_s
+
+        def heave(t_rel):
+            t_abs = t_abs0 + (np.asarray(t_rel) - t0)
+            return a * np.sin(om * (t_abs - st) + ph)
+
+        fwd.advance(0.5 * horizon, heave)
+        fwd.reset_peaks()
+        fwd.advance(0.5 * horizon, heave)
+        return LookAhead(max_deflection_m=fwd.peak_deflection_m,
+                         max_bending_stress_pa=fwd.peak_bending_stress_pa,
+                         regime=Regime.UNKNOWN, validity_exceeded=fwd.validity_exceeded,
+                         source="forward_run")
+
+
+# ---------------------------------------------------------------------------------------
+# the chain
+# ---------------------------------------------------------------------------------------
+class MonitorPipeline:
+    """heave -> estimate -> stability -> state -> alarm on data time; see the module docstring."""
+
+    def __init__(self, params: RiserParams, config: MonitorConfig | None = None, *,
+                 floquet_map: GridMap | None = None, equilibrium_map: GridMap | None = None,
+                 critical_set_down_m: float | None = None):
+        self.params = params
+        self.config = config = config or MonitorConfig()
+        name = ""
+        if floquet_map is None:
+            floquet_map, name = load_floquet(params, config.floquet_map_path)
+        self.equilibrium_note = ""
+        if equilibrium_map is None and config.use_equilibrium_map:
+            equilibrium_map, self.equilibrium_note = load_equilibrium(
+                params, config.equilibrium_map_path)
+        if critical_set_down_m is None:
+            from .physics.buckling import critical_set_down_m as _crit
+            critical_set_down_m = _crit(params)
+        self.estimator = EstimatorStage(config.estimator, config.estimate_period_s)
+        self.stability = StabilityStage(params, floquet_map, critical_set_down_m,
+                                        equilibrium_map=equilibrium_map,
+                                        map_name=name or _map_name(floquet_map, ""),
+                                        heave_point_mode=config.heave_point,
+                                        min_harmonic_fraction=config.min_harmonic_fraction)
+        self.simulator = (SimulatorStage(params, config, equilibrium_map)
+                          if config.simulate else None)
+        self.alarm = AlarmLogic(config.alarm, params.yield_stress_pa)
+        self.latest_alarm: AlarmOutput | None = None
+
+    def push_heave(self, t_s: float, h_m: float) -> list:
+        """Feed one raw heave sample; returns the outputs it produced, in causal order."""
+        out: list = []
+        accepted = self.estimator.push(t_s, h_m)
+        if accepted:
+            self.alarm.on_heave(accepted[-1][0])
+            if self.simulator is not None:
+                self.simulator.add_samples(accepted)
+        if self.simulator is not None and self.simulator.due():
+            state = self.simulator.advance()
+            if state is not None:
+                self.alarm.on_state(state)
+                out.append(state)
+        if self.estimator.due():
+            out.extend(self._estimate_and_judge(None))
+        return out
+
+    def tick(self, now_s: float) -> list:
+        """Data time ``now_s`` passed with no new sample (sensor stopped?): re-estimate and judge."""
+        return self._estimate_and_judge(now_s)
+
+    def _estimate_and_judge(self, now_s: float | None) -> list:
+        out: list = []
+        est = self.estimator.estimate(now_s)
+        out.append(est)
+        self.alarm.on_estimate(est)
+        st = self.stability.assess(est)
+        if self.simulator is not None:
+            a, om = (st.amplitude_m, st.frequency_rad_s) if st is not None else (math.nan, math.nan)
+            self.simulator.set_estimate(est, a, om)
+        if st is not None:
+            self.alarm.on_stability(st)
+            out.append(st)
+        alarm = self.alarm.update(est.stamp_s if now_s is None else now_s)
+        self.latest_alarm = alarm
+        out.append(alarm)
+        return out
+
+    def run(self, t_s, h_m) -> list:
+        """Push whole arrays; returns every output (convenience for offline analysis)."""
+        out: list = []
+        for t, h in zip(np.asarray(t_s, dtype=float), np.asarray(h_m, dtype=float)):
+            out.extend(self.push_heave(t, h))
+        return out

@@ -1,0 +1,54 @@
+"""Project-wide pytest set-up.
+
+* DDS stays on loopback and on a domain private to this test run: ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
+  and ROS_DOMAIN_ID are put into os.environ here, at collection time, before any test can call
+  rclpy.init() or spawn a ROS subprocess (children inherit them).
+* rclpy is NOT imported here: pure-physics tests run with ``PYTHONPATH=riser_monitor`` and no ROS
+  environment at all.  The ROS fixtures import it lazily.
+
+Fixtures
+--------
+ros           a :class:`rosutil.RosHarness`: private rclpy Context, a SingleThreadedExecutor the test
+              owns, ``create_node()``, ``collect()``, ``spin_until()``; shut down after the test.
+ros_context   the harness's rclpy Context.
+ros_executor  the harness's executor.
+ros_domain_id the private ROS_DOMAIN_ID of this test run.
+"""
+from __future__ import annotations
+
+import os
+import sys
+
+import pytest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import rosutil  # noqa: E402  (tests/ helper; imports no ROS module at import time)
+
+_DOMAIN_ID = rosutil.configure_ros_environment()
+
+
+def pytest_report_header(config):
+    return (f"ROS test environment: ROS_DOMAIN_ID={_DOMAIN_ID}, "
+            f"ROS_AUTOMATIC_DISCOVERY_RANGE={os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE']}")
+
+
+@pytest.fixture
+def ros_domain_id() -> int:
+    return _DOMAIN_ID
+
+
+@pytest.fixture
+def ros():
+    with rosutil.ros_harness() as harness:
+        yield harness
+
+
+@pytest.fixture
+def ros_context(ros):
+    return ros.context
+
+
+@pytest.fixture
+def ros_executor(ros):
+    return ros.executor

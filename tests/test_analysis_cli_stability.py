@@ -1,0 +1,91 @@
+"""``analysis modes|buckling|floquet|maps``: JSON outputs and exit code 2 on bad arguments."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def run_analysis(*args, timeout=300):
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "riser_monitor"), env.get("PYTHONPATH", "")])
+    return subprocess.run([sys.executable, "-m", "riser_monitor.cli.analysis", *args],
+                          capture_output=True, text=True, timeout=timeout, env=env, cwd=ROOT)
+
+
+def json_of(*args):
+    proc = run_analysis(*args, "--json")
+    assert proc.returncode == 0, proc.stderr
+    return json.loads(proc.stdout)
+
+
+def test_modes_json_lists_the_requested_frequencies():
+    out = json_of("modes", "--count", "12")
+    w = out["omega_rad_s"]
+    assert len(w) == 12
+    assert w[0] == pytest.approx(0.137, rel=0.01) and w[9] == pytest.approx(1.38, rel=0.01)
+
+
+def test_modes_take_parameter_overrides():
+    base = json_of("modes", "--count", "2")["omega_rad_s"][0]
+    stiffer = json_of("modes", "--count", "2", "--param", "f=1.6")["omega_rad_s"][0]
+    assert stiffer > base                      # more pretension, higher frequency
+
+
+def test_buckling_json_reports_both_methods():
+    out = json_of("buckling")
+    m = out["methods"]
+    assert set(m) == {"airy", "eigen"}
+    assert out["critical_set_down_m"] == pytest.approx(3.214, abs=1e-3)
+    assert out["relative_difference"] < 0.005
+    soft = json_of("buckling", "--param", "k=73530", "--method", "eigen")
+    assert soft["critical_set_down_m"] == pytest.approx(2 * out["critical_set_down_m"], rel=1e-6)
+
+
+def test_floquet_json_verdicts():
+    out = json_of("floquet", "--omega", "1.6", "--amplitude", "3.0", "--a1", "13500")
+    assert out["stable"] is False and out["max_multiplier"] > 1
+    assert out["tension_model"] == "inextensible"
+    calm = json_of("floquet", "--omega", "1.6", "--amplitude", "0.2", "--modes", "8")
+    assert calm["stable"] is True and calm["n_modes"] == 8
+    soft = json_of("floquet", "--omega", "1.6", "--amplitude", "3.0", "--param", "k=73530")
+    assert soft["max_multiplier"] < out["max_multiplier"]
+
+
+@pytest.mark.parametrize("args", [
+    ("floquet", "--omega", "abc", "--amplitude", "1"),
+    ("floquet", "--omega", "-1", "--amplitude", "1"),
+    ("floquet", "--omega", "1", "--amplitude", "-2"),
+    ("floquet", "--omega", "1", "--amplitude", "1", "--modes", "0"),
+    ("floquet", "--amplitude", "1"),
+    ("modes", "--param", "nosuch=1"),
+    ("modes", "--param", "f=0.9"),
+    ("modes", "--param", "D_i=0.3"),
+    ("buckling", "--param", "k"),
+    ("maps", "--only", "nosuch"),
+])
+def test_bad_arguments_exit_with_code_2_and_an_error_line(args):
+    proc = run_analysis(*args)
+    assert proc.returncode == 2
+    assert proc.stdout == ""
+    last = proc.stderr.strip().splitlines()[-1]
+    assert "error:" in last
+
+
+def test_maps_regenerates_a_small_map_with_progress(tmp_path):
+    proc = run_analysis("maps", "--out-dir", str(tmp_path), "--only", "floquet_k_half",
+                        "--n-omega", "5", "--n-amplitude", "4", "--modes", "4", "--no-plots",
+                        "--json")
+    assert proc.returncode == 0, proc.stderr
+    assert "floquet_k_half" in proc.stderr            # progress on stderr
+    written = json.loads(proc.stdout)["maps"]
+    from riser_monitor.physics.gridstore import GridMap
+    from riser_monitor.physics.stability_maps import floquet_map_specs
+    spec = {s.name: s for s in floquet_map_specs()}["floquet_k_half"]
+    grid = GridMap.load(written["floquet_k_half"], expected=spec.params)
+    assert grid.variables["unstable"].shape == (5, 4)
+    assert grid.metadata["n_modes"] == 4

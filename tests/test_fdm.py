@@ -1,0 +1,224 @@
+"""Finite-difference simulator of eq. (1)/(4) with hinged ends (eq. 5), paper section 4.1."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from riser_monitor.physics import fdm
+from riser_monitor.physics.fdm import (RiserSimulator, Discretization, reference_acceleration,
+                                       reference_rhs)
+from riser_monitor.physics.params import RiserParams
+
+P = RiserParams()
+
+
+def harmonic(a, om):
+    return lambda t: a * np.sin(om * t)
+
+
+def test_discrete_natural_frequencies_match_the_papers_first_and_tenth():
+    """Section 3.3: the first natural frequency is 0.137 rad/s, the tenth 1.38 rad/s."""
+    from riser_monitor.physics.equilibrium import static_modes
+    freqs, _ = static_modes(Discretization.build(P, 400), 10)
+    assert freqs[0] == pytest.approx(0.137, rel=5e-3)
+    assert freqs[9] == pytest.approx(1.38, rel=5e-3)
+
+
+def test_compiled_kernel_equals_the_python_kernel_and_the_readable_force():
+    sims = [RiserSimulator(P, 40, scheme=s) for s in ("verlet", "verlet_python")]
+    for s in sims:
+        s.advance(s.dt_s * 60, harmonic(4.5, 1.5))
+    np.testing.assert_allclose(sims[0].deflection_m, sims[1].deflection_m, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(sims[0].velocity_m_s, sims[1].velocity_m_s, rtol=0, atol=1e-12)
+    # the kernel's force: one step from rest equals w + dt^2/2 a(w) (no drag at v = 0)
+    s = RiserSimulator(P, 40)
+    w0 = s.deflection_m
+    a0 = reference_acceleration(s.disc, w0, s.disc.tension_half_n(np.zeros(0), 0.0))
+    s.advance(s.dt_s, 0.0)
+    np.testing.assert_allclose(s.deflection_m, w0 + 0.5 * s.dt_s**2 * a0, rtol=1e-12, atol=1e-15)
+
+
+def test_readable_force_is_the_hinged_string_beam_operator_on_a_sine():
+    """For w = sin(pi z/L) and constant T the operator gives -(EI k^4 + T k^2)/M w (to O(dz^2))."""
+    d = Discretization.build(P, 800)
+    w = np.sin(np.pi * d.z_m / P.length_m)
+    T = np.full(d.segments, 1.0e6)
+    kk = np.pi / P.length_m
+    exact = -(P.bending_stiffness_n_m2 * kk**4 + 1.0e6 * kk**2) / P.mass_per_length_kg_m * w
+    np.testing.assert_allclose(reference_acceleration(d, w, T), exact, rtol=0, atol=1e-5 * np.max(abs(exact)))  # O(dz^2): 1.3e-6
+
+
+@pytest.mark.parametrize("omega, amp", [(1.6, 3.0), (0.2, 4.5), (1.5, 4.5)])
+def test_max_deflection_agrees_with_dop853_within_1_percent(omega, amp):
+    """Reference: scipy DOP853 (rtol 1e-9) on the same semi-discrete system, S = 400.
+
+    Maximum |w| over the riser in the window 50-90 s (after the initial 20 m of eq. 20
+    has gone; the 0.2 rad/s case includes a local-buckling event in compression)."""
+    S, t1, t2 = 400, 50.0, 90.0
+    h = harmonic(amp, omega)
+    sim = RiserSimulator(P, S)
+    sim.advance(t1, h)
+    sim.reset_peaks()
+    sim.advance(t2 - t1, h)
+    n = S - 1
+    sim2 = RiserSimulator(P, S)
+    y0 = np.concatenate([sim2.deflection_m[1:S], np.zeros(n)])
+    sol = solve_ivp(reference_rhs(sim2.disc, h), (0, t2), y0, method="DOP853", rtol=1e-9, atol=1e-9,
+                    t_eval=np.arange(t1, t2, 0.005))
+    ref = np.max(np.abs(sol.y[:n]))
+    assert sim.peak_deflection_m == pytest.approx(ref, rel=0.01)
+
+
+def test_time_stepping_is_second_order():
+    """Errors against DOP853 fall 4x per halving of dt (measured order 1.8-2.2)."""
+    S, T = 60, 20.0
+    h = harmonic(4.5, 1.5)
+    base = RiserSimulator(P, S)
+    y0 = np.concatenate([base.deflection_m[1:S], np.zeros(S - 1)])
+    sol = solve_ivp(reference_rhs(base.disc, h), (0, T), y0, method="DOP853", rtol=1e-12, atol=1e-12)
+    ref = sol.y[:S - 1, -1]
+    errs = []
+    for dt in (base.dt_s, base.dt_s / 2, base.dt_s / 4):
+        s = RiserSimulator(P, S, dt_s=dt)
+        s.advance(T, h)
+        errs.append(np.max(np.abs(s.deflection_m[1:S] - ref)))
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all((orders > 1.8) & (orders < 2.2)), orders
+
+
+def test_extensible_axial_states_are_integrated_exactly_beside_the_riser():
+    """Tension from the extensible model's state space (axial modes 3.5-24 rad/s):
+    the simulator, whose step is set by the bending term only, matches DOP853."""
+    pe = P.replace(tension_model="extensible")
+    S, T = 100, 60.0
+    h = harmonic(3.0, 1.6)
+    sim = RiserSimulator(pe, S)
+    assert sim.disc.n_axial_states > 0
+    sim.advance(T, h)
+    ref0 = RiserSimulator(pe, S)
+    ns = ref0.disc.n_axial_states
+    y0 = np.concatenate([ref0.deflection_m[1:S], np.zeros(S - 1), np.zeros(ns)])
+    sol = solve_ivp(reference_rhs(ref0.disc, h), (0, T), y0, method="DOP853", rtol=1e-10, atol=1e-10)
+    w_ref = sol.y[:S - 1, -1]
+    assert np.max(np.abs(sim.deflection_m[1:S] - w_ref)) < 2e-3 * np.max(np.abs(w_ref))
+    td_ref = ref0.disc.ss_c @ sol.y[2 * (S - 1):, -1] + ref0.disc.ss_d * h(T)
+    td = sim.disc.tension_half_n(sim._x, sim.heave_m) - sim.disc.t0_half_n
+    # first-order hold: exact for piecewise-linear heave, O((Omega dt)^2) for a sine
+    np.testing.assert_allclose(td, td_ref, rtol=0, atol=2e-3 * P.k_n_m * 3.0)
+
+
+def test_exact_drag_flow_matches_the_ode():
+    """D(dt) of the splitting: v' = -c v - q |v| v solved in closed form."""
+    c, q = P.linear_damping_per_s, P.quadratic_damping_per_m
+    dt = 0.7
+    for v0 in (3.0, -1.5, 0.01):
+        e = math.exp(-c * dt)
+        closed = v0 * e / (1.0 + q * (1.0 - e) / c * abs(v0))
+        sol = solve_ivp(lambda t, v: -c * v - q * np.abs(v) * v, (0, dt), [v0], rtol=1e-12, atol=1e-14)
+        assert closed == pytest.approx(sol.y[0, -1], rel=1e-9)
+
+
+def test_chunked_advances_equal_one_long_advance():
+    h = harmonic(4.5, 1.5)
+    a = RiserSimulator(P, 200)
+    b = RiserSimulator(P, 200)
+    a.advance(a.dt_s * 3000, h)
+    for _ in range(300):
+        b.advance(b.dt_s * 10, h)
+    assert a.time_s == pytest.approx(b.time_s, rel=1e-12)
+    np.testing.assert_allclose(b.deflection_m, a.deflection_m, rtol=0, atol=1e-9)
+    assert b.peak_deflection_m == pytest.approx(a.peak_deflection_m, rel=1e-12)
+    # chunks that are not whole steps: same answer to the scheme's accuracy
+    c = RiserSimulator(P, 200)
+    while c.time_s < a.time_s - 1e-9:
+        c.advance(min(0.123, a.time_s - c.time_s), h)
+    assert np.max(np.abs(c.deflection_m - a.deflection_m)) < 1e-2 * np.max(np.abs(a.deflection_m))
+
+
+def test_measured_heave_samples_and_callable_give_the_same_answer():
+    """A heave record sampled at the step times (both ends included) == the callable."""
+    h = harmonic(3.0, 1.6)
+    a = RiserSimulator(P, 200)
+    b = RiserSimulator(P, 200)
+    chunk = 0.5
+    n, dt = b.plan_steps(chunk)
+    for _ in range(120):
+        a.advance(chunk, h)
+        ts = b.time_s + dt * np.arange(n + 1)
+        b.advance(chunk, h(ts))
+    np.testing.assert_allclose(b.deflection_m, a.deflection_m, rtol=0, atol=1e-9)
+    # a coarser record (0.1 s samples, linear interpolation) is close, and a constant is held
+    c = RiserSimulator(P, 200)
+    for _ in range(120):
+        c.advance(chunk, h(c.time_s + np.linspace(0, chunk, 6)))
+    assert np.max(np.abs(c.deflection_m - a.deflection_m)) < 0.05 * np.max(np.abs(a.deflection_m))
+    d1, d2 = RiserSimulator(P, 50), RiserSimulator(P, 50)
+    d1.advance(10.0, 0.7)
+    d2.advance(10.0, lambda t: 0.7 + 0.0 * t)
+    np.testing.assert_array_equal(d1.deflection_m, d2.deflection_m)
+
+
+def test_validity_flag_is_sticky_and_the_simulator_stays_usable():
+    """(dw/dz)^2 > 0.2 (section 4.1) flags the run; the run goes on, no display value is substituted."""
+    sim = RiserSimulator(P, 200)
+    h = harmonic(5.0, 0.3)
+    while not sim.validity_exceeded and sim.time_s < 600:
+        sim.advance(5.0, h)
+    assert sim.validity_exceeded
+    assert sim.peak_slope_squared > 0.2
+    peak = sim.peak_deflection_m
+    assert peak != 7.5 and sim.peak_bending_stress_pa != 5e8
+    sim.reset_peaks()
+    sim.advance(300.0, 0.0)            # heave stops: the riser calms down, the flag stays
+    assert sim.validity_exceeded
+    assert sim.max_slope_squared < 0.2
+    assert np.all(np.isfinite(sim.deflection_m)) and sim.peak_deflection_m < peak
+    sim.reset()
+    assert not sim.validity_exceeded and sim.time_s == 0.0
+
+
+def test_initial_condition_is_eq20_and_stress_is_eq21():
+    sim = RiserSimulator(P, 400)
+    z = sim.z_m
+    np.testing.assert_allclose(sim.deflection_m, 0.01 * P.length_m * np.sin(np.pi * z / P.length_m), atol=1e-12)
+    kk = np.pi / P.length_m
+    exact = -P.youngs_modulus_pa * 0.01 * P.length_m * kk**2 * np.sin(kk * z) * P.outer_diameter_m / 2
+    np.testing.assert_allclose(sim.bending_stress_pa, exact, rtol=0, atol=1e-5 * np.max(abs(exact)))
+    assert sim.bending_stress_pa[0] == 0.0 and sim.bending_stress_pa[-1] == 0.0
+
+
+def test_dynamic_tension_comes_from_the_tension_seam():
+    sim = RiserSimulator(P, 100)
+    sim.advance(1.0, 2.0)
+    np.testing.assert_allclose(sim.dynamic_tension_n, P.k_n_m * 2.0)
+    np.testing.assert_allclose(sim.effective_tension_n, P.static_tension_n(sim.z_m) + P.k_n_m * 2.0)
+
+
+def test_bad_input_is_refused_with_a_message():
+    with pytest.raises(ValueError, match="segments"):
+        RiserSimulator(P, 2)
+    with pytest.raises(ValueError, match="scheme"):
+        RiserSimulator(P, 100, scheme="euler")
+    sim = RiserSimulator(P, 100)
+    with pytest.raises(ValueError, match="dt_s"):
+        RiserSimulator(P, 100, dt_s=2 * sim.dt_stable_s)
+    with pytest.raises(ValueError, match="duration_s"):
+        sim.advance(-1.0, 0.0)
+    with pytest.raises(ValueError, match="non-finite"):
+        sim.advance(1.0, [0.0, float("nan")])
+
+
+def test_large_heave_beyond_the_design_value_reduces_the_step_and_stays_stable():
+    sim = RiserSimulator(P, 200, design_heave_m=1.0)
+    n_small, _ = sim.plan_steps(10.0)
+    n_big, _ = sim.plan_steps(10.0, heave_abs_max_m=30.0)
+    assert n_big > n_small
+    sim.advance(20.0, harmonic(30.0, 0.05))
+    assert np.all(np.isfinite(sim.deflection_m))
+
+
+def test_kernel_compiles_or_loads_from_cache():
+    assert fdm.compile_kernel() >= 0.0

@@ -1,0 +1,137 @@
+"""Floquet stability of eq. (9): exact reformulations, Mathieu limit, paper's qualitative claims."""
+import math
+
+import numpy as np
+import pytest
+from scipy import optimize, special
+
+from riser_monitor.physics import floquet
+from riser_monitor.physics.modes import compute_modes
+from riser_monitor.physics.params import RiserParams
+
+P = RiserParams()
+
+
+@pytest.mark.parametrize("omega, amplitude, a1", [
+    (1.6, 3.0, 13.5e3),      # paper Fig. 6: classical parametric resonance, unstable
+    (0.35, 1.2, 6.75e3),
+    (0.9, 4.5, 27.0e3),
+    (2.1, 0.7, 0.0),         # undamped
+])
+def test_fast_half_period_method_equals_plain_integration_of_eq_9(omega, amplitude, a1):
+    p = P.replace(a1=a1)
+    system = floquet.HillSystem(p, 6)
+    fast = floquet.max_multiplier(p, omega, amplitude, 6, system=system)
+    ref = floquet.max_multiplier(p, omega, amplitude, 6, method="reference", system=system)
+    assert fast.max_multiplier == pytest.approx(ref.max_multiplier, rel=1e-7)
+    # the whole spectrum, not only its largest member
+    assert np.allclose(np.sort(np.abs(fast.multipliers)), np.sort(np.abs(ref.multipliers)),
+                       rtol=1e-6, atol=1e-9)
+
+
+def test_paper_fig6_point_is_unstable_and_a_small_heave_is_stable():
+    assert not floquet.max_multiplier(P, 1.6, 3.0, 10).stable
+    calm = floquet.max_multiplier(P, 1.6, 0.2, 10)
+    assert calm.stable and calm.max_multiplier < 1
+
+
+def _mathieu_max_multiplier(a_m, q_m):
+    # p'' + (a - 2 q cos 2s) p = 0 is the kernel's p'' + (w2 + e cos(Omega s)) p = 0 with
+    # Omega = 2, w2 = a, e = -2 q (single mode, G = 1, no damping)
+    best, _ = floquet.hill_max_multipliers(np.array([a_m]), np.array([[1.0]]),
+                                           np.array([-2.0 * q_m]), 2.0, 400)
+    return best[0]
+
+
+@pytest.mark.parametrize("q", [0.5, 1.0, 2.0])
+def test_single_mode_reproduces_mathieu_tongue_boundaries(q):
+    """First tongue: b_1(q) < a < a_1(q); second: b_2(q) < a < a_2(q) (scipy.special)."""
+    a0 = float(special.mathieu_a(0, q))
+    a1, b1 = float(special.mathieu_a(1, q)), float(special.mathieu_b(1, q))
+    a2, b2 = float(special.mathieu_a(2, q)), float(special.mathieu_b(2, q))
+    b3 = float(special.mathieu_b(3, q))
+    # (tongue, stable gap below it, stable gap above it)
+    for (lo, hi), below, above in (((b1, a1), a0, b2), ((b2, a2), a1, b3)):
+        mid = 0.5 * (lo + hi)
+        assert _mathieu_max_multiplier(mid, q) > 1 + 1e-3          # inside: unstable
+        assert _mathieu_max_multiplier(0.5 * (below + lo), q) < 1 + 1e-9   # gaps: stable
+        assert _mathieu_max_multiplier(0.5 * (hi + above), q) < 1 + 1e-9
+        g = lambda a: _mathieu_max_multiplier(a, q) - 1.0 - 1e-6    # noqa: E731
+        left = optimize.brentq(g, 0.5 * (below + lo), mid, xtol=1e-12)
+        right = optimize.brentq(g, mid, 0.5 * (hi + above), xtol=1e-12)
+        assert left == pytest.approx(lo, abs=1e-6)
+        assert right == pytest.approx(hi, abs=1e-6)
+
+
+def test_damping_scales_multipliers_by_exp_minus_c_t_over_2():
+    p0, p1 = P.replace(a1=0.0), P.replace(a1=27.0e3)
+    om, a = 1.2, 1.0
+    r0 = floquet.max_multiplier(p0, om, a, 4, method="reference")
+    r1 = floquet.max_multiplier(p1, om, a, 4, method="reference")
+    c = p1.linear_damping_per_s
+    # the fast method applies exp(-c T/2) to the undamped Hill system (frequencies shifted by c^2/4)
+    fast1 = floquet.max_multiplier(p1, om, a, 4)
+    assert fast1.damping_factor == pytest.approx(math.exp(-c * math.pi / om))
+    assert r1.max_multiplier == pytest.approx(fast1.max_multiplier, rel=1e-7)
+    assert r1.max_multiplier < r0.max_multiplier
+
+
+def _coarse_unstable_count(p, n_modes=8):
+    om = np.linspace(0.1, 2.2, 43)
+    am = np.linspace(0.0, 3.0, 13)          # below static buckling (3.21 m)
+    grid = floquet.stability_map(p, om, am, n_modes, progress=False)
+    return int(grid.variables["unstable"].sum())
+
+
+def test_instability_zones_shrink_as_linear_damping_a1_grows():
+    counts = [_coarse_unstable_count(P.replace(a1=a1)) for a1 in (6.75e3, 13.5e3, 27.0e3)]
+    assert counts[0] > counts[1] > counts[2]
+
+
+def test_instability_zones_grow_with_compensator_stiffness():
+    k0 = P.k_n_m
+    counts = [_coarse_unstable_count(P.replace(compensator_stiffness_n_m=f * k0))
+              for f in (0.5, 1.0, 2.0)]
+    assert counts[0] < counts[1] < counts[2]
+
+
+def test_first_order_tongues_sit_at_twice_the_natural_frequencies():
+    p = P.replace(a1=6.75e3)
+    n_modes = 10
+    system = floquet.HillSystem(p, n_modes)
+    wn = compute_modes(p, n_modes).omega_rad_s
+    w2 = system.omega_n**2 - 0.25 * system.damping_per_s**2
+    G = system.coupling(1.0)
+    for n in range(2, 9):                        # 2 omega_n inside [0.1, 2.2]
+        om = np.linspace(1.8 * wn[n - 1], 2.2 * wn[n - 1], 81)
+        mm = []
+        for o in om:
+            best, _ = floquet.hill_max_multipliers(
+                w2, G, np.array([system.eps_per_m * 1.0]), o,
+                system.steps_per_half_period(o, 1.0, G))
+            mm.append(best[0] * math.exp(-math.pi * system.damping_per_s / o))
+        mm = np.array(mm)
+        peak = om[np.argmax(mm)]
+        assert peak == pytest.approx(2 * wn[n - 1], rel=0.01), n
+        if n >= 5:      # at a = 1 m the damping threshold is exceeded from mode 5 upwards
+            assert mm.max() > 1, n
+        if n <= 6:      # the tongue closes within +-10 % (higher ones merge with neighbours)
+            assert mm[0] < 1 and mm[-1] < 1, n
+
+
+def test_step_size_is_accurate_against_adaptive_dop853():
+    rng = np.random.default_rng(7)
+    system = floquet.HillSystem(P, 8)
+    for om, a in zip(rng.uniform(0.1, 2.2, 4), rng.uniform(0.0, 5.0, 4)):
+        fast = floquet.max_multiplier(P, om, a, 8, system=system).max_multiplier
+        ref = floquet.max_multiplier(P, om, a, 8, method="reference", system=system).max_multiplier
+        assert abs(fast - ref) / ref < 1e-6
+
+
+def test_bad_input_is_refused():
+    with pytest.raises(ValueError, match="omega_rad_s"):
+        floquet.max_multiplier(P, -1.0, 1.0, 4)
+    with pytest.raises(ValueError, match="amplitude_m"):
+        floquet.max_multiplier(P, 1.0, float("nan"), 4)
+    with pytest.raises(ValueError, match="n_modes"):
+        floquet.HillSystem(P, 0)

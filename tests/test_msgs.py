@@ -1,0 +1,120 @@
+"""riser_msgs: every message type goes through a real DDS publisher/subscription pair in-process
+with every field intact, and the enumeration constants equal the physics core's enums.
+
+Launch-free: one private rclpy Context (the ``ros`` fixture of conftest.py), loopback discovery.
+"""
+from __future__ import annotations
+
+import math
+
+import pytest
+
+MESSAGE_NAMES = ["HeaveEstimate", "StabilityAssessment", "RiserState", "RegimeAlarm"]
+
+
+def _msg_class(name):
+    import riser_msgs.msg
+
+    return getattr(riser_msgs.msg, name)
+
+
+def _fill(msg, seed: int):
+    """Give every field of ``msg`` a distinct, non-default value (arrays of several elements).
+
+    Returns {field: expected python value}.  Works from the message's own field list, so a field
+    added to a .msg later is covered without editing this test.
+    """
+    from builtin_interfaces.msg import Time
+    from std_msgs.msg import Header
+
+    expected = {}
+    for i, (field, ftype) in enumerate(msg.get_fields_and_field_types().items(), start=1):
+        k = seed * 100 + i
+        if ftype == "std_msgs/Header":
+            value = Header(stamp=Time(sec=1_700_000_000 + k, nanosec=123_456_789), frame_id=f"riser_top_{k}")
+            expected[field] = (value.stamp.sec, value.stamp.nanosec, value.frame_id)
+        elif ftype in ("double", "float"):
+            value = k + 0.25 if ftype == "float" else k + 1.0 / 3.0  # 1/3 checks full float64 precision
+            expected[field] = value
+        elif ftype.startswith(("uint", "int")):
+            value = k % 200 + 1
+            expected[field] = value
+        elif ftype == "boolean":
+            value = (k % 2 == 1)
+            expected[field] = value
+        elif ftype == "string":
+            value = f"{field} #{k}: \u03a9 = 0.6 rad/s"  # non-ASCII survives
+            expected[field] = value
+        elif ftype == "sequence<double>":
+            value = [k + j * 0.5 + 1e-9 for j in range(7)]
+            expected[field] = value
+        else:  # a new field type: make this test be extended rather than silently skip it
+            raise AssertionError(f"{type(msg).__name__}.{field}: no filler for type {ftype!r}")
+        setattr(msg, field, value)
+    return expected
+
+
+def _observed(msg, field):
+    value = getattr(msg, field)
+    if hasattr(value, "stamp"):
+        return (value.stamp.sec, value.stamp.nanosec, value.frame_id)
+    if not isinstance(value, (str, bytes, bool, int, float)):
+        return list(value)
+    return value
+
+
+@pytest.mark.parametrize("name", MESSAGE_NAMES)
+def test_message_round_trips_through_a_real_subscription(ros, name):
+    msg_type = _msg_class(name)
+    sent = msg_type()
+    expected = _fill(sent, seed=MESSAGE_NAMES.index(name) + 1)
+    assert len(expected) >= 5, f"{name} has suspiciously few fields: {list(expected)}"
+
+    pub_node = ros.create_node(f"pub_{name.lower()}")
+    sub_node = ros.create_node(f"sub_{name.lower()}")
+    topic = f"test/{name.lower()}"
+    received = ros.collect(sub_node, msg_type, topic)
+    pub = pub_node.create_publisher(msg_type, topic, 10)
+    assert ros.wait_for_subscribers(pub, 1, timeout_s=10.0), "subscription never matched the publisher"
+    pub.publish(sent)
+    assert ros.spin_until(lambda: received, timeout_s=10.0), f"{name} never arrived"
+
+    got = received[0]
+    assert got is not sent  # went through serialization, not handed over as the same object
+    for field, want in expected.items():
+        assert _observed(got, field) == want, f"{name}.{field}"
+
+
+def test_nan_means_unknown_and_survives_transport(ros):
+    """The messages document NaN as 'unknown'; it must not be turned into a number on the way."""
+    msg_type = _msg_class("HeaveEstimate")
+    node = ros.create_node("nan_probe")
+    received = ros.collect(node, msg_type, "test/nan")
+    pub = node.create_publisher(msg_type, "test/nan", 10)
+    assert ros.wait_for_subscribers(pub, 1, timeout_s=10.0)
+    pub.publish(msg_type(significant_amplitude_m=math.nan, peak_frequency_rad_s=math.inf, valid=False))
+    assert ros.spin_until(lambda: received, timeout_s=10.0)
+    assert math.isnan(received[0].significant_amplitude_m)
+    assert received[0].peak_frequency_rad_s == math.inf
+    assert received[0].valid is False
+
+
+def _constants(msg_type, prefix):
+    """{NAME: value} of the message's constants named PREFIX_NAME (rosidl exposes them as class attributes)."""
+    return {k[len(prefix):]: getattr(msg_type, k) for k in dir(msg_type) if k.startswith(prefix)}
+
+
+@pytest.mark.parametrize("name", ["StabilityAssessment", "RegimeAlarm"])
+def test_regime_constants_equal_the_physics_regime_enum(name):
+    from riser_monitor.physics.regime import Regime
+
+    constants = _constants(_msg_class(name), "REGIME_")
+    assert constants == {r.name: int(r) for r in Regime}
+
+
+def test_alarm_level_constants_equal_the_physics_alarm_levels():
+    from riser_monitor.physics.regime import AlarmLevel
+
+    constants = _constants(_msg_class("RegimeAlarm"), "LEVEL_")
+    assert constants == {lvl.name: int(lvl) for lvl in AlarmLevel}
+

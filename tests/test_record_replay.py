@@ -1,0 +1,332 @@
+"""``record`` and ``replay`` on a live ROS graph (private Context, loopback, private domain).
+
+The recorder stores what real rclpy publishers sent (raw subscriptions: the CDR bytes as
+received); the file is read back with ``rosbags`` AnyReader and with ``mcap`` + ``mcap_ros2``
+and must hold the same messages.  Hard kill, SIGTERM and a full disk are exercised on a real
+recorder process.  The replayer publishes a bag back with the recorded timing.
+"""
+from __future__ import annotations
+
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("rclpy")
+riser_msgs = pytest.importorskip("riser_msgs.msg")
+if not hasattr(riser_msgs, "RegimeAlarm"):
+    pytest.skip("riser_msgs not built/sourced (source ros2_ws/install/setup.bash)", allow_module_level=True)
+
+from rosbags.highlevel import AnyReader  # noqa: E402
+
+from riser_monitor.bag.reader import BagError, BagReader, UndecodableTypeError  # noqa: E402
+from riser_monitor.bag.writer import BagWriter  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _heave_msg(i: int):
+    from geometry_msgs.msg import PointStamped
+    m = PointStamped()
+    m.header.stamp.sec, m.header.stamp.nanosec = 1000 + i // 10, (i % 10) * 100_000_000
+    m.header.frame_id = "platform"
+    m.point.z = 2.5 * math.sin(0.3 * i)
+    return m
+
+
+def _recorder(ros, output, **params):
+    from rclpy.parameter import Parameter
+
+    from riser_monitor.nodes.record import RecorderNode
+    overrides = [Parameter("output", value=str(output))]
+    overrides += [Parameter(k, value=v) for k, v in params.items()]
+    return ros.adopt(RecorderNode(context=ros.context, parameter_overrides=overrides))
+
+
+def test_recorded_bytes_are_what_the_publishers_sent_and_both_readers_decode_them(ros, tmp_path):
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+    from rclpy.qos import qos_profile_sensor_data
+    from rclpy.serialization import deserialize_message
+    from riser_msgs.msg import HeaveEstimate, RegimeAlarm, RiserState
+
+    out = tmp_path / "live.mcap"
+    rec = _recorder(ros, out)
+    node = ros.create_node("suite_stand_in")
+    pubs = {
+        "/platform/heave": node.create_publisher(type(_heave_msg(0)), "platform/heave", qos_profile_sensor_data),
+        "/heave/estimate": node.create_publisher(HeaveEstimate, "heave/estimate", 10),
+        "/riser/state": node.create_publisher(RiserState, "riser/state", 10),
+        "/riser/alarm": node.create_publisher(RegimeAlarm, "riser/alarm", 10),
+        "/diagnostics": node.create_publisher(DiagnosticArray, "/diagnostics", 10),
+    }
+    assert ros.spin_until(lambda: set(rec.recorded_topics) == set(pubs), 10.0), rec.recorded_topics
+    assert ros.spin_until(lambda: all(p.get_subscription_count() >= 1 for p in pubs.values()), 10.0)
+
+    sent: dict[str, list] = {t: [] for t in pubs}
+
+    def send(topic, msg):
+        pubs[topic].publish(msg)
+        sent[topic].append(msg)
+
+    for i in range(40):
+        send("/platform/heave", _heave_msg(i))
+        if i % 10 == 0:
+            send("/heave/estimate", HeaveEstimate(amplitude_m=2.5, frequency_rad_s=3.0, sample_count=i,
+                                                  quality=math.nan if i == 0 else 0.5, valid=True))
+            st = RiserState(depth_m=[0.0, 1000.0, 2000.0], deflection_m=[0.0, 0.1 * i, 0.0],
+                            bending_stress_pa=[0.0, 1e6, 0.0], max_bending_stress_pa=1e6 + i)
+            send("/riser/state", st)
+            send("/riser/alarm", RegimeAlarm(level=2, regime=1, regime_label="parametric_resonance",
+                                             reason=f"step {i}"))
+            send("/diagnostics", DiagnosticArray(status=[DiagnosticStatus(level=b"\x01", name="riser", message="warn")]))
+        ros.spin_for(0.01)
+    total = sum(len(v) for v in sent.values())
+    assert ros.spin_until(lambda: rec.written >= total, 10.0), (rec.written, total)
+    rec.close()
+
+    # the stored bytes deserialize to exactly the messages sent (CDR padding bytes are not
+    # specified, so bytes are compared through the generated types; NaN compared apart)
+    r = BagReader(out)
+    stored: dict[str, list[bytes]] = {}
+    for m in r.messages():
+        stored.setdefault(m.topic, []).append(m.data)
+    assert {t: len(v) for t, v in stored.items()} == {t: len(v) for t, v in sent.items()}
+    for topic, msgs in sent.items():
+        cls = type(msgs[0])
+        back = [deserialize_message(b, cls) for b in stored[topic]]
+        if topic == "/heave/estimate":
+            assert math.isnan(back[0].quality)
+            back, msgs = back[1:], msgs[1:]
+        assert back == msgs, topic
+
+    # rosbags, types registered from the embedded .msg text
+    with AnyReader([out]) as ar:
+        got: dict[str, list] = {}
+        for conn, _, raw in ar.messages():
+            got.setdefault(conn.topic, []).append((bytes(raw), ar.deserialize(raw, conn.msgtype)))
+    assert {t: [b for b, _ in v] for t, v in got.items()} == stored
+    assert [m.point.z for _, m in got["/platform/heave"]] == [_heave_msg(i).point.z for i in range(40)]
+    assert math.isnan(got["/heave/estimate"][0][1].quality)
+    assert list(got["/riser/state"][2][1].deflection_m) == [0.0, 2.0, 0.0]
+    assert got["/riser/alarm"][3][1].reason == "step 30"
+
+    # mcap + mcap_ros2
+    with open(out, "rb") as fh:
+        reader = make_reader(fh, decoder_factories=[DecoderFactory()])
+        dec = {}
+        for _, channel, message, obj in reader.iter_decoded_messages(log_time_order=True):
+            dec.setdefault(channel.topic, []).append((message, obj))
+        channels = {c.topic: c for c in reader.get_summary().channels.values()}
+    assert {t: [m.data for m, _ in v] for t, v in dec.items()} == stored
+    assert dec["/diagnostics"][0][1].status[0].message == "warn"
+    heave = dec["/platform/heave"]
+    # log time = receive time >= publish time = source time, both ns since the epoch
+    assert all(m.log_time >= m.publish_time > 1.6e18 for m, _ in heave)
+    assert "best_effort" in channels["/platform/heave"].metadata["offered_qos_profiles"]
+    assert "reliable" in channels["/riser/alarm"].metadata["offered_qos_profiles"]
+    assert channels["/riser/alarm"].metadata["topic_type_hash"].startswith("RIHS01_")
+
+
+def _start_recorder_process(tmp_path, output, *extra):
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "riser_monitor"), env.get("PYTHONPATH", "")])
+    cmd = [sys.executable, "-m", "riser_monitor.nodes.record", "--ros-args",
+           "-p", f"output:={output}", "-p", "flush_period_s:=0.2",
+           "-p", "topics:=[platform/heave]", *extra]
+    log = open(tmp_path / "record.log", "w")
+    return subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, cwd=ROOT), log
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL])
+def test_recorder_process_finishes_on_sigterm_and_keeps_flushed_chunks_on_sigkill(ros, tmp_path, sig):
+    from rclpy.qos import qos_profile_sensor_data
+    out = tmp_path / "proc.mcap"
+    proc, log = _start_recorder_process(tmp_path, out)
+    try:
+        node = ros.create_node("heave_source")
+        pub = node.create_publisher(type(_heave_msg(0)), "platform/heave", qos_profile_sensor_data)
+        assert ros.spin_until(lambda: pub.get_subscription_count() >= 1, 20.0), \
+            (tmp_path / "record.log").read_text()
+        for i in range(30):
+            pub.publish(_heave_msg(i))
+            ros.spin_for(0.02)
+        ros.spin_for(1.0)  # > flush period: everything so far is in closed chunks
+        proc.send_signal(sig)
+        proc.wait(timeout=15)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        log.close()
+    r = BagReader(out)
+    zs = [r.decoder("/platform/heave")(m.data).point.z for m in r.messages()]
+    assert zs == [_heave_msg(i).point.z for i in range(30)]
+    if sig == signal.SIGTERM:
+        assert proc.returncode == 0 and not r.truncated and not r.warnings
+        with AnyReader([out]) as ar:
+            assert ar.message_count == 30
+    else:
+        assert r.truncated and "truncated" in r.warnings[0]
+
+
+def test_unwritable_output_is_reported_the_node_keeps_running_and_recording_resumes(ros, tmp_path):
+    from rclpy.qos import qos_profile_sensor_data
+    if not os.path.exists("/dev/full"):
+        pytest.skip("no /dev/full")
+    target = tmp_path / "full.mcap"
+    target.symlink_to("/dev/full")  # every write: ENOSPC
+    rec = _recorder(ros, target, flush_period_s=0.05, retry_period_s=2.0, topics=["platform/heave"])
+    assert "No space left on device" in rec.failed_reason and rec.writer is None
+    node = ros.create_node("heave_source")
+    seen = ros.collect(node, type(_heave_msg(0)), "platform/heave", qos_profile_sensor_data)
+    pub = node.create_publisher(type(_heave_msg(0)), "platform/heave", qos_profile_sensor_data)
+    assert ros.spin_until(lambda: pub.get_subscription_count() >= 2, 10.0)
+    for i in range(10):
+        pub.publish(_heave_msg(i))
+        ros.spin_for(0.02)
+    assert ros.spin_until(lambda: rec.received == 10, 5.0)
+    assert rec.dropped == 10 and rec.written == 0
+    # the retry opens a new bag beside the broken one; recording resumes
+    assert ros.spin_until(lambda: rec.writer is not None, 5.0)
+    for i in range(10, 20):
+        pub.publish(_heave_msg(i))
+        ros.spin_for(0.02)
+    assert ros.spin_until(lambda: len(seen) == 20 and rec.written == 10, 5.0)  # the other node went on
+    rec.close()
+    r = BagReader(tmp_path / "full_retry1.mcap")
+    dec = r.decoder("/platform/heave")
+    assert [dec(m.data).point.z for m in r.messages()] == [_heave_msg(i).point.z for i in range(10, 20)]
+
+
+def test_disk_full_while_recording_keeps_the_process_alive_and_what_was_flushed(ros, tmp_path):
+    """A file-size limit (RLIMIT_FSIZE, EFBIG) stands in for a disk that fills up mid-recording."""
+    import resource
+
+    from rclpy.qos import qos_profile_sensor_data
+
+    def limit():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (6000, 6000))
+
+    out = tmp_path / "limited.mcap"
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "riser_monitor"), env.get("PYTHONPATH", "")])
+    cmd = [sys.executable, "-m", "riser_monitor.nodes.record", "--ros-args", "-p", f"output:={out}",
+           "-p", "flush_period_s:=0.1", "-p", "compression:=none", "-p", "retry_period_s:=600.0",
+           "-p", "topics:=[platform/heave]"]
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, cwd=ROOT,
+                            preexec_fn=limit, text=True)
+    try:
+        node = ros.create_node("heave_source")
+        pub = node.create_publisher(type(_heave_msg(0)), "platform/heave", qos_profile_sensor_data)
+        assert ros.spin_until(lambda: pub.get_subscription_count() >= 1, 20.0)
+        for i in range(200):
+            pub.publish(_heave_msg(i))
+            ros.spin_for(0.01)
+        ros.spin_for(0.5)
+        assert proc.poll() is None  # still running after the error
+        proc.send_signal(signal.SIGTERM)
+        output, _ = proc.communicate(timeout=15)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 0
+    assert "File too large" in output and "keeps running" in output
+    r = BagReader(out)
+    assert r.truncated
+    zs = [r.decoder("/platform/heave")(m.data).point.z for m in r.messages()]
+    assert 0 < len(zs) < 200
+    assert zs == [_heave_msg(i).point.z for i in range(len(zs))]  # a clean prefix
+
+
+def test_replay_keeps_recorded_timing_scaled_by_rate_and_publishes_clock(ros, tmp_path):
+    from rclpy.parameter import Parameter
+    from rclpy.qos import qos_profile_sensor_data
+    from rclpy.serialization import serialize_message
+    from rosgraph_msgs.msg import Clock
+
+    from riser_monitor.nodes.replay import ReplayNode
+    bag = tmp_path / "timed.mcap"
+    t0 = 1_700_000_000_000_000_000
+    with BagWriter(bag) as w:
+        w.add_topic("/platform/heave", "geometry_msgs/msg/PointStamped")
+        for i in range(21):  # 0.1 s apart in bag time: 2.0 s of bag
+            w.write("/platform/heave", serialize_message(_heave_msg(i)), log_time_ns=t0 + i * 100_000_000)
+    node = ros.create_node("listener")
+    arrivals, clocks = [], []
+    node.create_subscription(type(_heave_msg(0)), "/platform/heave",
+                             lambda m: arrivals.append((time.monotonic(), m.point.z)), qos_profile_sensor_data)
+    node.create_subscription(Clock, "/clock", lambda m: clocks.append(m.clock.sec * 10**9 + m.clock.nanosec), 10)
+    rp = ros.adopt(ReplayNode(context=ros.context, parameter_overrides=[
+        Parameter("bag", value=str(bag)), Parameter("rate", value=4.0), Parameter("clock", value=True),
+        Parameter("clock_rate_hz", value=50.0), Parameter("start_delay_s", value=1.0)]))
+    assert ros.spin_until(lambda: rp.done.is_set() and len(arrivals) == 21, 10.0), len(arrivals)
+    assert [z for _, z in arrivals] == [_heave_msg(i).point.z for i in range(21)]
+    span = arrivals[-1][0] - arrivals[0][0]
+    assert span == pytest.approx(2.0 / 4.0, abs=0.15)  # 2 s of bag at rate 4
+    assert clocks and clocks == sorted(clocks)
+    assert t0 <= clocks[0] and clocks[-1] <= t0 + 2_100_000_000
+
+
+def test_replay_and_offline_refuse_bad_bags_with_a_clear_message(ros, tmp_path, capsys):
+    from rclpy.parameter import Parameter
+    from rclpy.serialization import serialize_message
+    from riser_msgs.msg import RegimeAlarm
+
+    from riser_monitor.nodes import replay
+    junk = tmp_path / "junk.mcap"
+    junk.write_bytes(b"\x00" * 100)
+    no_heave = tmp_path / "alarms_only.mcap"
+    with BagWriter(no_heave) as w:
+        w.add_topic("/riser/alarm", "riser_msgs/msg/RegimeAlarm")
+        w.write("/riser/alarm", serialize_message(RegimeAlarm()), log_time_ns=1)
+    unknown = tmp_path / "unknown_type.mcap"
+    with BagWriter(unknown) as w:
+        w.add_topic("/platform/heave", "geometry_msgs/msg/PointStamped")
+        w.add_topic("/x", "not_a_pkg/msg/Thing", definition="float64 x\n")
+        w.write("/platform/heave", serialize_message(_heave_msg(0)), log_time_ns=1)
+        w.write("/x", b"\0\1\0\0" + b"\0" * 8, log_time_ns=2)
+
+    for path, pattern in ((junk, "not an MCAP file"), (no_heave, "no heave topic")):
+        with pytest.raises(BagError, match=pattern):
+            replay.ReplayNode(context=ros.context, parameter_overrides=[Parameter("bag", value=str(path))])
+        with pytest.raises(SystemExit) as exc:
+            replay.main(["--offline", "--no-progress", str(path)])
+        assert exc.value.code == 2
+        err = capsys.readouterr().err
+        assert "replay: error:" in err and pattern in err and len(err.strip().splitlines()) == 1
+    with pytest.raises(UndecodableTypeError, match="not_a_pkg/msg/Thing"):
+        replay.ReplayNode(context=ros.context, parameter_overrides=[Parameter("bag", value=str(unknown))])
+
+
+def test_truncated_bag_replays_up_to_the_cut_with_a_warning(ros, tmp_path):
+    from rclpy.parameter import Parameter
+    from rclpy.qos import qos_profile_sensor_data
+    from rclpy.serialization import serialize_message
+
+    from riser_monitor.bag.writer import WriterOptions
+    from riser_monitor.nodes.replay import ReplayNode
+    full = tmp_path / "full.mcap"
+    with BagWriter(full, WriterOptions(chunk_size_bytes=600, flush_period_s=0)) as w:
+        w.add_topic("/platform/heave", "geometry_msgs/msg/PointStamped")
+        for i in range(60):
+            w.write("/platform/heave", serialize_message(_heave_msg(i)), log_time_ns=1_000 + i * 20_000_000)
+    data = full.read_bytes()
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(data[: len(data) // 2])
+    expected = [m.log_time_ns for m in BagReader(cut).messages()]
+    assert 0 < len(expected) < 60
+
+    node = ros.create_node("listener")
+    got = ros.collect(node, type(_heave_msg(0)), "/platform/heave", qos_profile_sensor_data)
+    rp = ros.adopt(ReplayNode(context=ros.context, parameter_overrides=[
+        Parameter("bag", value=str(cut)), Parameter("rate", value=2.0)]))
+    assert rp.reader.truncated and "truncated" in rp.reader.warnings[0]
+    assert ros.spin_until(lambda: rp.done.is_set() and len(got) == len(expected), 10.0)
+    assert [m.point.z for m in got] == [_heave_msg(i).point.z for i in range(len(expected))]

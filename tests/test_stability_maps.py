@@ -1,0 +1,89 @@
+"""Shipped Floquet / buckling maps: present, self-describing, current, and riser-specific."""
+import numpy as np
+import pytest
+
+from riser_monitor.physics import floquet
+from riser_monitor.physics.buckling import critical_set_down_m
+from riser_monitor.physics.gridstore import GridMap, MapMismatchError
+from riser_monitor.physics.params import RiserParams
+from riser_monitor.physics.stability_maps import (MAPS_DIR, count_changed_cells,
+                                                  floquet_map_specs, load_buckling_map,
+                                                  load_floquet_map, shipped_map_path)
+
+SPECS = floquet_map_specs()
+
+
+@pytest.mark.parametrize("spec", SPECS, ids=[s.name for s in SPECS])
+def test_each_shipped_map_loads_for_its_riser_and_is_small(spec):
+    path = shipped_map_path(spec.name)
+    assert path.parent == MAPS_DIR
+    assert path.stat().st_size < 1_000_000
+    grid = load_floquet_map(spec.params)
+    assert grid.kind == "floquet"
+    assert grid.fingerprint == spec.params.fingerprint()
+    assert grid.omega_rad_s.size >= 211 and grid.amplitude_m.size >= 101
+    assert grid.omega_rad_s[0] == pytest.approx(0.1) and grid.omega_rad_s[-1] == pytest.approx(2.2)
+    assert grid.amplitude_m[0] == 0.0 and grid.amplitude_m[-1] == pytest.approx(5.0)
+    assert grid.metadata["n_modes"] == floquet.DEFAULT_N_MODES
+    assert grid.metadata["tension_model"] == "inextensible"
+    assert set(grid.variables) == {"max_multiplier", "unstable"}
+    assert np.array_equal(grid.variables["unstable"],
+                          (grid.variables["max_multiplier"] > 1 + floquet.STABILITY_TOLERANCE))
+
+
+def test_default_map_is_table_1_and_lookup_answers_the_paper_point():
+    grid = load_floquet_map(RiserParams())
+    assert grid.params.a1 == 13.5e3 and grid.params.k_n_m == pytest.approx(147060.0)
+    look = grid.lookup(1.6, 3.0)
+    assert look.values["unstable"] == 1 and not look.outside_map
+    direct = floquet.max_multiplier(RiserParams(), 1.6, 3.0).max_multiplier
+    assert look.values["max_multiplier"] == pytest.approx(direct, rel=1e-9)   # a grid node
+    out = grid.lookup(3.0, 2.0)
+    assert out.outside_map
+
+
+def test_shipped_map_matches_a_fresh_computation_at_sample_points():
+    grid = load_floquet_map(RiserParams())
+    rng = np.random.default_rng(3)
+    idx = [(rng.integers(0, grid.omega_rad_s.size), rng.integers(0, grid.amplitude_m.size))
+           for _ in range(3)]
+    system = floquet.HillSystem(grid.params, grid.metadata["n_modes"])
+    for i, j in idx:
+        fresh = floquet.max_multiplier(grid.params, grid.omega_rad_s[i], grid.amplitude_m[j],
+                                       system=system).max_multiplier
+        assert grid.variables["max_multiplier"][i, j] == pytest.approx(fresh, rel=1e-9)
+
+
+def test_a_mismatched_riser_is_refused_naming_the_parameter():
+    with pytest.raises(MapMismatchError, match="a1"):
+        load_floquet_map(RiserParams(a1=20.0e3))
+    with pytest.raises(MapMismatchError, match="compensator_stiffness_n_m"):
+        GridMap.load(shipped_map_path("floquet_a1_13500"),
+                     expected=RiserParams(compensator_stiffness_n_m=1.0e5))
+
+
+def test_paper_trends_hold_on_the_shipped_maps():
+    g = {s.name: load_floquet_map(s.params).variables["unstable"].sum() for s in SPECS}
+    assert g["floquet_a1_6750"] > g["floquet_a1_13500"] > g["floquet_a1_27000"]    # Fig. 2
+    assert g["floquet_k_half"] < g["floquet_a1_13500"] < g["floquet_k_double"]     # Fig. 3
+
+
+def test_shipped_buckling_map_agrees_with_the_direct_computation():
+    bmap = load_buckling_map()
+    assert bmap.critical_set_down_m.shape == (bmap.pretension_factor.size,
+                                              bmap.compensator_stiffness_n_m.size)
+    i = int(np.argmin(np.abs(bmap.pretension_factor - 1.3)))
+    j = int(np.argmin(np.abs(bmap.compensator_stiffness_n_m - RiserParams().k_n_m)))
+    assert bmap.pretension_factor[i] == pytest.approx(1.3)
+    assert bmap.critical_set_down_m[i, j] == pytest.approx(critical_set_down_m(RiserParams()),
+                                                           rel=1e-6)
+
+
+def test_unknown_map_name_is_refused():
+    with pytest.raises(ValueError, match="known"):
+        shipped_map_path("floquet_nosuch")
+
+
+def test_changed_cells_counts_verdict_differences():
+    a = load_floquet_map(RiserParams())
+    assert count_changed_cells(a, a) == 0
