@@ -8,7 +8,7 @@ Parts
 * axial model alone: building the model, g(z, Omega) at 400 depths, the state space at 400 half nodes;
 * nonlinear simulator (physics/fdm.py RiserSimulator, S = 400): seconds of riser time per
   wall second, both models, harmonic heave a = 3 m, Omega = 1.6 rad/s;
-* Floquet map (physics/floquet.py): one A1 = 13.5e3 panel on a coarse grid, both models.
+* Floquet map (physics/floquet.py): one A1 = 13.5e3 panel (211 x 101), N = 10 and 16, both models.
 Progress on stderr, a JSON summary on stdout.
 """
 from __future__ import annotations
@@ -78,18 +78,27 @@ def bench_fdm(repeats: int, sim_seconds: float) -> dict:
     return res
 
 
-def bench_floquet(repeats: int, n_omega: int, n_amp: int) -> dict:
+def bench_floquet(repeats: int, n_omega: int, n_amp: int, n_modes: int) -> dict:
     from riser_monitor.physics import floquet
     omega = np.linspace(0.1, 2.2, n_omega)
     amp = np.linspace(0.0, 5.0, n_amp)
-    res = {}
+    res = {"grid": [n_omega, n_amp], "n_modes": n_modes}
     for name in MODELS:
         p = RiserParams(tension_model=name)
-        floquet.stability_map(p, omega, amp)          # warm-up (numba compile, mode cache)
-        wall = timed(lambda: floquet.stability_map(p, omega, amp), repeats)
-        res[name] = {"wall_s": wall, "grid": [n_omega, n_amp]}
-        progress(f"floquet {name}: {n_omega}x{n_amp} map in {wall:.3f} s")
+        run = lambda: floquet.stability_map(p, omega, amp, n_modes=n_modes, progress=False)  # noqa: E731
+        run()                                          # warm-up (numba compile / cache load)
+        wall = timed(run, repeats)
+        # the extensible model's only extra work: G(Omega) for every frequency
+        system = floquet.HillSystem(p, n_modes)
+        g_s = timed(lambda: [system.coupling(o) for o in omega], repeats)
+        # deterministic cost proxy: RK8 steps over the grid (the step follows ||G(Omega)||)
+        steps = sum(int(np.sum(system.steps_per_half_period(o, amp))) for o in omega)
+        res[name] = {"wall_s": wall, "coupling_all_omegas_s": g_s, "rk_steps_total": int(steps)}
+        progress(f"floquet {name}: {n_omega}x{n_amp} map, N = {n_modes}, in {wall:.3f} s "
+                 f"(of which G(Omega) {g_s:.3f} s)")
     res["ratio_wall_extensible_over_inextensible"] = res["extensible"]["wall_s"] / res["inextensible"]["wall_s"]
+    res["ratio_rk_steps_extensible_over_inextensible"] = (res["extensible"]["rk_steps_total"]
+                                                          / res["inextensible"]["rk_steps_total"])
     return res
 
 
@@ -97,8 +106,9 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--sim-seconds", type=float, default=300.0)
-    ap.add_argument("--n-omega", type=int, default=43)
-    ap.add_argument("--n-amp", type=int, default=21)
+    ap.add_argument("--n-omega", type=int, default=211)
+    ap.add_argument("--n-amp", type=int, default=101)
+    ap.add_argument("--modes", type=int, nargs="+", default=[10, 16])
     ap.add_argument("--skip-floquet", action="store_true")
     ap.add_argument("--skip-fdm", action="store_true")
     args = ap.parse_args(argv)
@@ -109,7 +119,7 @@ def main(argv=None) -> int:
     if not args.skip_fdm:
         out["fdm_S400"] = bench_fdm(args.repeats, args.sim_seconds)
     if not args.skip_floquet:
-        out["floquet"] = bench_floquet(args.repeats, args.n_omega, args.n_amp)
+        out["floquet"] = [bench_floquet(args.repeats, args.n_omega, args.n_amp, n) for n in args.modes]
     print(json.dumps(out, indent=1))
     return 0
 

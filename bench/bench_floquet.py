@@ -7,7 +7,7 @@
   real JIT compile; otherwise the cached machine code is loaded);
 * baseline: one monodromy per grid point by scipy.integrate.solve_ivp (DOP853, rtol 1e-10,
   eq. 9 as written, N = 10), timed on ``--baseline-points`` random grid points and
-  extrapolated to the 3 x 211 x 101 cells (median time per point);
+  extrapolated to the 3 x 211 x 101 cells (mean time per sampled point);
 * fast: the three-panel Fig. 2 set (A1 = 6.75e3, 13.5e3, 27.0e3; 211 x 101) with N = 10 and
   with the converged DEFAULT_N_MODES, measured whole (median of ``--repeat`` runs).
 All timings in one process, on this machine; the ratio is what to compare.
@@ -56,10 +56,12 @@ def main(argv=None) -> int:
         t = time.perf_counter()
         floquet.reference_monodromy(p, o, a, 10, system=systems[p.a1])
         per_point.append(time.perf_counter() - t)
-    base_point = statistics.median(per_point)
+    # the cost varies ~1/Omega over the grid: the sample MEAN extrapolates the grid total
+    base_point = statistics.fmean(per_point)
     baseline = base_point * cells
-    print(f"baseline solve_ivp DOP853 rtol 1e-10, N = 10: median {base_point * 1e3:.1f} ms/point "
-          f"over {len(per_point)} points -> {baseline:.0f} s extrapolated for {cells} cells")
+    print(f"baseline solve_ivp DOP853 rtol 1e-10, N = 10: mean {base_point * 1e3:.1f} ms/point "
+          f"(median {statistics.median(per_point) * 1e3:.1f}) over {len(per_point)} random grid "
+          f"points -> {baseline:.0f} s extrapolated for {cells} cells")
 
     def run_set(n_modes):
         times = []

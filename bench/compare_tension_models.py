@@ -1,8 +1,11 @@
 """Inextensible (paper eq. 2) versus extensible riser (issue 7): figures and numbers for docs/extensible.md.
 
     PYTHONPATH=riser_monitor .venv/bin/python bench/compare_tension_models.py axial
-    PYTHONPATH=riser_monitor .venv/bin/python bench/compare_tension_models.py floquet [--n-omega 106 --n-amp 51]
-    PYTHONPATH=riser_monitor .venv/bin/python bench/compare_tension_models.py fdm [--n-omega 12 --n-amp 11]
+    PYTHONPATH=riser_monitor .venv/bin/python bench/compare_tension_models.py floquet --a1 6750 13500 27000 [--modes 16]
+    PYTHONPATH=riser_monitor .venv/bin/python bench/compare_tension_models.py equilibrium [--n-omega 22 --n-amp 21 --segments 400]
+
+floquet: Fig. 2 style charts (physics/floquet.py stability_map, 211 x 101) -> extensible_floquet.png,
+extensible_onset.png; equilibrium: Figs. 4, 5, 12 style (physics/equilibrium_maps.py) -> extensible_equilibrium.png.
 
 Writes docs/img/extensible_*.png and prints a JSON summary on stdout (progress on stderr).
 """
@@ -158,18 +161,18 @@ def floquet_maps(args) -> dict:
                  "growth_differs_10pct_fraction_of_unstable": float((rel_growth[either] > 0.1).mean()) if either.any() else 0.0}
         # per-band view: fraction of differing verdicts in Omega bands
         bands = [(0.1, 0.8), (0.8, 1.4), (1.4, 1.8), (1.8, 2.2)]
+        band_sel = {f"{lo}-{hi}": (om >= lo) & ((om < hi) if hi < 2.2 else (om <= hi)) for lo, hi in bands}
         panel["verdict_differs_by_band"] = {
-            f"{lo}-{hi}": float((u_i != u_e)[(om >= lo) & (om <= hi)].mean()) for lo, hi in bands}
+            key: float((u_i != u_e)[sel].mean()) for key, sel in band_sel.items()}
         panel["unstable_fraction_by_band"] = {
-            f"{lo}-{hi}": {m: float(u[(om >= lo) & (om <= hi)].mean()) for m, u in (("inextensible", u_i), ("extensible", u_e))}
-            for lo, hi in bands}
+            key: {m: float(u[sel].mean()) for m, u in (("inextensible", u_i), ("extensible", u_e))}
+            for key, sel in band_sel.items()}
         # lowest unstable amplitude per frequency band (onset)
         def onset(u):
             out = {}
-            for lo, hi in bands:
-                sel = u[(om >= lo) & (om <= hi)]
-                rows = [am[np.argmax(row)] for row in sel if row.any()]
-                out[f"{lo}-{hi}"] = float(min(rows)) if rows else None
+            for key, sel in band_sel.items():
+                rows = [am[np.argmax(row)] for row in u[sel] if row.any()]
+                out[key] = float(min(rows)) if rows else None
             return out
         panel["lowest_unstable_amplitude_by_band_m"] = {"inextensible": onset(u_i), "extensible": onset(u_e)}
         def onset_curve(u):
@@ -177,7 +180,8 @@ def floquet_maps(args) -> dict:
         panel["onset_m"] = {"omega": om.tolist(), "inextensible": onset_curve(u_i).tolist(),
                             "extensible": onset_curve(u_e).tolist()}
         summary["panels"].append(panel)
-        np.savez(IMG.parent / f"extensible_floquet_A1_{int(a1)}.npz", omega=om, amplitude=am,
+        Path(args.out_dir).mkdir(parents=True, exist_ok=True)
+        np.savez(Path(args.out_dir) / f"floquet_A1_{int(a1)}_N{args.modes}.npz", omega=om, amplitude=am,
                  mult_inext=m_i, mult_ext=m_e)
     fig.suptitle(f"Fig. 2 style Floquet charts, N = {args.modes} modes, grid {om.size} x {am.size}")
     fig.tight_layout()
@@ -212,88 +216,6 @@ def floquet_maps(args) -> dict:
     plt.close(fig)
     summary["onset_figure"] = str(out2)
     return summary
-
-
-# ---- nonlinear simulator: Fig. 4 style ------------------------------------------------------
-def _equilibrium_point(args_tuple):
-    """Max deflection over the last ``measure_s`` after ``settle_s`` of harmonic heave [m]."""
-    model, a1, omega, amp, segments, settle_s, measure_s = args_tuple
-    from riser_monitor.physics.fdm import RiserSimulator
-    p = RiserParams(tension_model=model, a1=a1)
-    sim = RiserSimulator(p, segments=segments)
-    heave = lambda t: amp * np.sin(omega * np.asarray(t))  # noqa: E731
-    sim.advance(settle_s, heave)
-    sim.reset_peaks()
-    sim.advance(measure_s, heave)
-    return sim.peak_deflection_m, sim.validity_exceeded
-
-
-def fdm(args) -> dict:
-    from concurrent.futures import ProcessPoolExecutor
-    from riser_monitor.physics.fdm import compile_kernel
-    compile_kernel()
-    om = np.linspace(0.1, 2.2, args.n_omega)
-    am = np.linspace(0.0, 5.0, args.n_amp)
-    res = {}
-    t0 = time.perf_counter()
-    for model in MODELS:
-        jobs = [(model, args.a1, float(o), float(a), args.segments, args.settle_s, args.measure_s)
-                for o in om for a in am]
-        out = []
-        with ProcessPoolExecutor(max_workers=args.workers) as ex:
-            for i, r in enumerate(ex.map(_equilibrium_point, jobs, chunksize=4)):
-                out.append(r)
-                if (i + 1) % 20 == 0 or i + 1 == len(jobs):
-                    progress(f"fdm {model}: {i + 1}/{len(jobs)} points, {time.perf_counter() - t0:.0f} s")
-        defl = np.array([r[0] for r in out]).reshape(om.size, am.size)
-        flag = np.array([r[1] for r in out]).reshape(om.size, am.size)
-        res[model] = (defl, flag)
-    wall = time.perf_counter() - t0
-    (d_i, f_i), (d_e, f_e) = res["inextensible"], res["extensible"]
-    floor = args.floor_m
-    rel = np.abs(d_e - d_i) / np.maximum(np.maximum(d_e, d_i), floor)
-    both_valid = ~f_i & ~f_e
-    differ = (rel > 0.10) & both_valid | (f_i != f_e)
-    unstable_i, unstable_e = (d_i > floor) | f_i, (d_e > floor) | f_e
-    fig, ax = plt.subplots(1, 3, figsize=(16, 4.8), sharey=True)
-    vmax = 7.5
-    ext = [om[0], om[-1], am[0], am[-1]]
-    for k, (name, d, f) in enumerate((("inextensible (paper eq. 2)", d_i, f_i), ("extensible", d_e, f_e))):
-        shown = np.where(f, vmax, np.minimum(d, vmax))
-        im = ax[k].imshow(shown.T, origin="lower", aspect="auto", extent=ext, vmin=0, vmax=vmax,
-                          cmap="viridis", interpolation="nearest")
-        oo, aa = np.meshgrid(om, am, indexing="ij")
-        ax[k].plot(oo[f], aa[f], "rx", ms=4, label="(dw/dz)^2 > 0.2: outside model")
-        ax[k].set_title(f"max deflection [m], {name}")
-        ax[k].set_xlabel("$\\Omega$ [rad/s]")
-        ax[k].legend(fontsize=7, loc="upper right")
-    ax[0].set_ylabel("heave amplitude a [m]")
-    fig.colorbar(im, ax=ax[1])
-    diff = np.where(both_valid, d_e - d_i, np.nan)
-    lim = max(np.nanmax(np.abs(diff)), 1e-3) if np.any(both_valid) else 1.0
-    im2 = ax[2].imshow(diff.T, origin="lower", aspect="auto", extent=ext, cmap="RdBu_r",
-                       vmin=-lim, vmax=lim, interpolation="nearest")
-    oo, aa = np.meshgrid(om, am, indexing="ij")
-    ax[2].plot(oo[differ], aa[differ], "ko", mfc="none", ms=6, label="differ > 10 % or flag differs")
-    ax[2].set_title("extensible - inextensible [m]")
-    ax[2].set_xlabel("$\\Omega$ [rad/s]")
-    ax[2].legend(fontsize=7, loc="upper right")
-    fig.colorbar(im2, ax=ax[2])
-    fig.suptitle(f"Fig. 4 style, A1 = {args.a1:g}, S = {args.segments}, settle {args.settle_s:g} s, "
-                 f"max over next {args.measure_s:g} s; grid {om.size} x {am.size}")
-    fig.tight_layout()
-    out = IMG / "extensible_fig4.png"
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    np.savez(IMG.parent / "extensible_fig4_data.npz", omega=om, amplitude=am, defl_inext=d_i,
-             flag_inext=f_i, defl_ext=d_e, flag_ext=f_e)
-    pts = [{"omega": float(om[i]), "a": float(am[j]), "inext_m": float(d_i[i, j]), "ext_m": float(d_e[i, j]),
-            "flag_inext": bool(f_i[i, j]), "flag_ext": bool(f_e[i, j])} for i, j in zip(*np.nonzero(differ))]
-    return {"figure": str(out), "wall_s": wall, "grid": [om.size, am.size], "segments": args.segments,
-            "points": int(om.size * am.size), "n_differ": int(differ.sum()),
-            "n_unstable_inext": int(unstable_i.sum()), "n_unstable_ext": int(unstable_e.sum()),
-            "n_verdict_differs": int((unstable_i != unstable_e).sum()),
-            "n_flag_inext": int(f_i.sum()), "n_flag_ext": int(f_e.sum()), "differ_points": pts}
 
 
 # ---- dynamic-equilibrium maps (physics/equilibrium_maps.py): Figs. 4, 5, 12 style ---------------
@@ -341,11 +263,17 @@ def equilibrium(args) -> dict:
         ax[0, k].set_title(f"Fig. 4: max deflection [m], {name}", fontsize=10)
         ax[0, k].legend(fontsize=7, loc="lower left")
     fig.colorbar(im, ax=ax[0, 1])
-    lim = float(np.nanmax(np.abs(d_e - d_i))) or 1.0
-    im2 = ax[0, 2].imshow((d_e - d_i).T, origin="lower", aspect="auto", extent=ext, cmap="RdBu_r",
+    # differences of display values (paper: 7.5 m / 5e8 Pa beyond the validity limit), NaN where
+    # either model is outside the small-rotation model in equilibrium
+    valid = ~f_i & ~f_e
+    dd = np.where(valid, np.minimum(d_e, 7.5) - np.minimum(d_i, 7.5), np.nan)
+    lim = float(np.nanmax(np.abs(dd))) if np.any(np.isfinite(dd)) else 1.0
+    im2 = ax[0, 2].imshow(dd.T, origin="lower", aspect="auto", extent=ext, cmap="RdBu_r",
                           vmin=-lim, vmax=lim, interpolation="nearest")
-    ax[0, 2].plot(oo[differ_d], aa[differ_d], "ko", mfc="none", ms=5, label="differ > 10 %")
-    ax[0, 2].set_title("max deflection: extensible - inextensible [m]", fontsize=10)
+    ax[0, 2].plot(oo[differ_d & valid], aa[differ_d & valid], "ko", mfc="none", ms=5, label="differ > 10 %")
+    ax[0, 2].plot(oo[f_i != f_e], aa[f_i != f_e], "mx", ms=6, label="validity flag differs")
+    ax[0, 2].set_title("max deflection: extensible - inextensible [m] (grey: outside model)", fontsize=10)
+    ax[0, 2].set_facecolor("0.8")
     ax[0, 2].legend(fontsize=7, loc="lower left")
     fig.colorbar(im2, ax=ax[0, 2])
     from matplotlib.colors import ListedColormap
@@ -358,9 +286,11 @@ def equilibrium(args) -> dict:
     from matplotlib.patches import Patch
     ax[1, 0].legend(handles=[Patch(color=c, label=Regime(i).name.lower()) for i, c in enumerate(colors)],
                     fontsize=7, loc="lower left")
-    lim_s = float(np.nanmax(np.abs(s_e - s_i))) / 1e6 or 1.0
-    im3 = ax[1, 2].imshow((s_e - s_i).T / 1e6, origin="lower", aspect="auto", extent=ext, cmap="RdBu_r",
+    ds = np.where(valid, np.minimum(s_e, 5e8) - np.minimum(s_i, 5e8), np.nan) / 1e6
+    lim_s = float(np.nanmax(np.abs(ds))) if np.any(np.isfinite(ds)) else 1.0
+    im3 = ax[1, 2].imshow(ds.T, origin="lower", aspect="auto", extent=ext, cmap="RdBu_r",
                           vmin=-lim_s, vmax=lim_s, interpolation="nearest")
+    ax[1, 2].set_facecolor("0.8")
     ax[1, 2].plot(oo[differ_r], aa[differ_r], "ks", mfc="none", ms=7, label="regime differs")
     ax[1, 2].set_title("Fig. 12: max bending stress, extensible - inextensible [MPa]", fontsize=10)
     ax[1, 2].legend(fontsize=7, loc="lower left")
@@ -384,7 +314,7 @@ def equilibrium(args) -> dict:
     bands = [(0.1, 0.8), (0.8, 1.4), (1.4, 1.8), (1.8, 2.2)]
     by_band = {}
     for lo, hi in bands:
-        sel = (om >= lo - 1e-9) & (om <= hi + 1e-9)
+        sel = (om >= lo - 1e-9) & ((om < hi - 1e-9) if hi < 2.2 else (om <= hi + 1e-9))  # [lo, hi)
         both = (d_i[sel] > floor) | (d_e[sel] > floor)
         ratio = d_e[sel][both] / np.maximum(d_i[sel][both], floor)
         by_band[f"{lo}-{hi}"] = {"points": int(sel.sum() * am.size), "differ_10pct": int(differ_d[sel].sum()),
@@ -408,16 +338,8 @@ def main(argv=None) -> int:
     fq.add_argument("--n-omega", type=int, default=211)
     fq.add_argument("--n-amp", type=int, default=101)
     fq.add_argument("--a1", type=float, nargs="+", default=[13.5e3])
-    fq.add_argument("--modes", type=int, default=10)
-    f = sub.add_parser("fdm", help="Fig. 4 style max deflection, both models")
-    f.add_argument("--n-omega", type=int, default=12)
-    f.add_argument("--n-amp", type=int, default=11)
-    f.add_argument("--a1", type=float, default=13.5e3)
-    f.add_argument("--segments", type=int, default=400)
-    f.add_argument("--settle-s", type=float, default=400.0)
-    f.add_argument("--measure-s", type=float, default=200.0)
-    f.add_argument("--floor-m", type=float, default=0.05, help="deflection below this counts as stable [m]")
-    f.add_argument("--workers", type=int, default=2)
+    fq.add_argument("--modes", type=int, default=16, help="Galerkin modes (paper: 10; floquet.py default: 16)")
+    fq.add_argument("--out-dir", default="/tmp/riser_extensible_maps", help="where the multiplier arrays go")
     e = sub.add_parser("equilibrium", help="Figs. 4/5/12 style from physics/equilibrium_maps.py, both models")
     e.add_argument("--n-omega", type=int, default=22)
     e.add_argument("--n-amp", type=int, default=21)
@@ -428,7 +350,7 @@ def main(argv=None) -> int:
     e.add_argument("--out-dir", default="/tmp/riser_extensible_maps", help="where the two maps are stored")
     e.add_argument("--recompute", action="store_true", help="ignore maps already in --out-dir")
     args = ap.parse_args(argv)
-    result = {"axial": axial, "floquet": floquet_maps, "fdm": fdm, "equilibrium": equilibrium}[args.what](args)
+    result = {"axial": axial, "floquet": floquet_maps, "equilibrium": equilibrium}[args.what](args)
     print(json.dumps(result, indent=1))
     return 0
 

@@ -124,7 +124,10 @@ if [[ ! -x "$RISER_VENV/bin/python" ]]; then
   step "creating $RISER_VENV with $PY (Python $PYVER, ROS from $RISER_ROS_MODE)"
   venv_args=()
   [[ "$RISER_ROS_MODE" == system ]] && venv_args+=(--system-site-packages)
-  "$PY" -m venv "${venv_args[@]}" "$RISER_VENV"
+  if ! "$PY" -m venv "${venv_args[@]}" "$RISER_VENV" || ! "$RISER_VENV/bin/python" -m pip --version >/dev/null 2>&1; then
+    rm -rf "$RISER_VENV"   # made just now by this step: leave nothing half-made behind
+    fail "could not create a working venv with $PY -m venv (Debian/Ubuntu: apt install python${PYVER}-venv)"
+  fi
   printf '%s\n' "$RISER_ROS_MODE" >"$mode_file"
 elif [[ -f "$mode_file" && "$(cat "$mode_file")" != "$RISER_ROS_MODE" ]]; then
   fail "$RISER_VENV was made for ROS from '$(cat "$mode_file")' but this shell selects '$RISER_ROS_MODE'; set RISER_ROS=$(cat "$mode_file"), or use another venv: RISER_VENV=$RISER_ROOT/.venv-$RISER_ROS_MODE ./riser setup"

@@ -33,11 +33,13 @@ def stability(stamp, regime=Regime.STABLE, mult=0.99, a=1.0, om=1.0, crit=3.1, m
                            static_margin_m=crit - a, regime=regime, outside_map=outside)
 
 
-def state(stamp, stress=1e6, predicted=math.nan, regime=Regime.UNKNOWN, validity=False):
+def state(stamp, stress=1e6, predicted=math.nan, regime=Regime.UNKNOWN, slope2=0.01,
+          sticky=False):
     z = np.zeros(3)
     return RiserStateSummary(stamp_s=stamp, simulated_time_s=stamp, heave_m=0.0, depth_m=z,
                              deflection_m=z, bending_stress_pa=z, max_bending_stress_pa=stress,
-                             validity_exceeded=validity, predicted_max_bending_stress_pa=predicted,
+                             max_slope_squared=slope2, validity_exceeded=sticky or slope2 > 0.2,
+                             validity_limit=0.2, predicted_max_bending_stress_pa=predicted,
                              predicted_regime=regime)
 
 
@@ -63,7 +65,9 @@ def test_policy_levels():
     assert level(e, stability(10.0), state(10.0, predicted=0.6 * SIGMA_Y)) == AlarmLevel.ALARM
     assert level(e, stability(10.0), state(10.0), sim_stress=1.0 * SIGMA_Y) == AlarmLevel.CRITICAL
     assert level(e, stability(10.0, Regime.STATIC_BUCKLING, a=4.0)) == AlarmLevel.CRITICAL
-    assert level(e, stability(10.0), state(10.0, validity=True)) == AlarmLevel.CRITICAL
+    assert level(e, stability(10.0), state(10.0, slope2=0.3)) == AlarmLevel.CRITICAL
+    # an excursion in the past (sticky message flag) does not latch the alarm
+    assert level(e, stability(10.0), state(10.0, slope2=0.01, sticky=True)) == AlarmLevel.OK
     # the look-ahead's regime overrides the Floquet-based one
     sta = state(10.0, regime=Regime.SUPERCRITICAL_LOCAL_BUCKLING)
     assert level(e, stability(10.0, Regime.PARAMETRIC_RESONANCE, 1.1), sta) == AlarmLevel.ALARM

@@ -62,3 +62,23 @@ def test_buckling_map_round_trip(tmp_path):
     assert np.array_equal(back.critical_set_down_m, bmap.critical_set_down_m)
     assert back.base_params.fingerprint() == P.fingerprint()
     assert back.critical_set_down_m[0, 0] == pytest.approx(critical_set_down_m(P, "airy"), rel=1e-6)
+
+
+def test_paper_value_3_14_m_is_the_free_sway_variant():
+    """Dropping eta(0) = eta(1) (C = 0 in eq. 19) gives psi_bottom = a'_1 (zero of Ai')."""
+    from scipy import special
+
+    from riser_monitor.physics.buckling import critical_set_down_free_sway_m
+    a_sway = critical_set_down_free_sway_m(P)
+    ap1 = special.ai_zeros(1)[1][0]
+    assert critical_kappa(P, a_sway)["psi_bottom"] == pytest.approx(ap1, abs=1e-4)
+    assert a_sway == pytest.approx(3.14, abs=0.005)            # the paper's number
+    assert a_sway < critical_set_down_m(P, "eigen")            # restrained ends are stiffer
+
+
+def test_scaled_airy_determinant_never_overflows_or_goes_nan():
+    # psi reaches ~93 at the top: unscaled Bi would be ~1e258 and overflow for stiffer risers
+    with np.errstate(over="raise", invalid="raise", divide="raise"):
+        for f in (1.3, 3.0):
+            d = airy_determinant(P.replace(pretension_factor=f), 3.2)
+            assert np.isfinite(d)

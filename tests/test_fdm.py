@@ -222,3 +222,35 @@ def test_large_heave_beyond_the_design_value_reduces_the_step_and_stays_stable()
 
 def test_kernel_compiles_or_loads_from_cache():
     assert fdm.compile_kernel() >= 0.0
+
+
+def _linear_growth_rate(params, omega, amp, segments=400, windows=12):
+    """Growth rate [1/s] of the linearised (A2 = 0) system from a tiny initial deflection."""
+    sim = RiserSimulator(params.replace(a2=0.0), segments, initial_amplitude=1e-8)
+    h = harmonic(amp, omega)
+    period = 2 * np.pi / omega
+    n = 6 * max(1, int(np.ceil(30 / period)))          # windows of 6 periods (covers period-3 patterns)
+    peaks = []
+    for _ in range(windows):
+        sim.reset_peaks()
+        sim.advance(n * period, h)
+        peaks.append(sim.peak_deflection_m)
+    return np.log(peaks[-1] / peaks[-4]) / (3 * n * period)
+
+
+def test_linearised_growth_rate_agrees_with_floquet_theory():
+    """Second method: Floquet multiplier of eq. (9) (physics.floquet, 16 modes) vs the growth of
+    the linearised finite-difference system, a = 3 m, Omega = 1.6 rad/s: within 3 %."""
+    floquet = pytest.importorskip("riser_monitor.physics.floquet")
+    mu = floquet.max_multiplier(P, 1.6, 3.0).max_multiplier
+    rate_floquet = np.log(mu) / (2 * np.pi / 1.6)
+    assert _linear_growth_rate(P, 1.6, 3.0) == pytest.approx(rate_floquet, rel=0.03)
+
+
+def test_local_buckling_instability_needs_more_galerkin_modes_than_resonance():
+    """a = 4 m, Omega = 0.2 rad/s: the finite-difference system grows (S = 400), Floquet with
+    16 modes says stable, with 40 modes unstable (the buckling shape is ~100 m long at the bed)."""
+    floquet = pytest.importorskip("riser_monitor.physics.floquet")
+    assert _linear_growth_rate(P, 0.2, 4.0) > 0.002
+    assert floquet.max_multiplier(P, 0.2, 4.0, n_modes=16).max_multiplier < 1.0
+    assert floquet.max_multiplier(P, 0.2, 4.0, n_modes=40).max_multiplier > 1.0

@@ -135,3 +135,34 @@ def test_bad_input_is_refused():
         floquet.max_multiplier(P, 1.0, float("nan"), 4)
     with pytest.raises(ValueError, match="n_modes"):
         floquet.HillSystem(P, 0)
+
+
+def test_without_damping_tongues_begin_at_the_horizontal_axis():
+    """Paper section 3.3: 'In the absence of damping the instability zones would begin at the
+    horizontal axis' -- a 2 cm heave destabilizes the undamped riser at Omega = 2 omega_3."""
+    undamped, damped = P.replace(a1=0.0), P
+    n_modes = 6
+    w3 = compute_modes(P, n_modes).omega_rad_s[2]
+    om = np.linspace(1.99 * w3, 2.01 * w3, 41)
+    system0 = floquet.HillSystem(undamped, n_modes)
+    mm0 = [floquet.max_multiplier(undamped, o, 0.02, n_modes, system=system0).max_multiplier
+           for o in om]
+    assert max(mm0) > 1 + 1e-4
+    system1 = floquet.HillSystem(damped, n_modes)
+    assert all(floquet.max_multiplier(damped, o, 0.02, n_modes, system=system1).stable for o in om)
+
+
+def test_depth_varying_tension_model_goes_through_the_seam():
+    """For a model with g(z, Omega) != 1, G is rebuilt per Omega; fast == reference still."""
+    from riser_monitor.physics.tension import tension_model_for
+    p = P.replace(tension_model="extensible")
+    try:
+        tension_model_for(p)
+    except ValueError:
+        pytest.skip("extensible tension model not available")
+    system = floquet.HillSystem(p, 6)
+    assert not np.allclose(system.coupling(0.5), system.coupling(2.0))
+    fast = floquet.max_multiplier(p, 1.6, 3.0, 6, system=system)
+    ref = floquet.max_multiplier(p, 1.6, 3.0, 6, method="reference", system=system)
+    assert fast.tension_model == "extensible"
+    assert fast.max_multiplier == pytest.approx(ref.max_multiplier, rel=1e-7)

@@ -219,19 +219,24 @@ def test_stability_executable_exits_non_zero_on_a_mismatched_map(floquet_path):
     import os
     import subprocess
     import sys
+    from pathlib import Path
+    src = str(Path(__file__).resolve().parents[1] / "riser_monitor")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([src, os.environ.get("PYTHONPATH", "")]))
     code = ("import sys; from riser_monitor.nodes.stability import main; "
             "sys.exit(main(sys.argv))")
     r = subprocess.run([sys.executable, "-c", code, "--ros-args", "-p",
                         f"floquet_map_path:={floquet_path}", "-p", "riser.a1:=6750.0"],
-                       capture_output=True, text=True, timeout=120, env=dict(os.environ))
+                       capture_output=True, text=True, timeout=120, env=env)
     assert r.returncode == 1, r.stderr[-2000:]
     assert "another riser" in r.stderr
 
 
 def test_two_namespaced_suites_do_not_cross_talk(ros, floquet_path):
+    from diagnostic_msgs.msg import DiagnosticArray
     a_nodes = build(ros, floquet_path, namespace="riser_a")
     b_nodes = build(ros, floquet_path, namespace="riser_b")
     alarms_a, alarms_b = alarms_of(ros, "riser_a"), alarms_of(ros, "riser_b")
+    diags = ros.collect(ros.create_node("diag_probe"), DiagnosticArray, "/diagnostics")
     feed_a = HeaveFeeder(ros, "riser_a", input_node=a_nodes["heave_estimator"])
     feed_b = HeaveFeeder(ros, "riser_b", input_node=b_nodes["heave_estimator"])
     feed_a.wait_matched(2)
@@ -246,6 +251,10 @@ def test_two_namespaced_suites_do_not_cross_talk(ros, floquet_path):
     # every heave sample reached exactly its own suite
     assert a_nodes["heave_estimator"].received == b_nodes["heave_estimator"].received == 250
     assert a_nodes["heave_estimator"].get_fully_qualified_name() == "/riser_a/heave_estimator"
+    # both suites report on the one absolute /diagnostics, under their own names
+    assert ros.spin_until(lambda: {d.status[0].name for d in diags} >= {"riser_a/riser_monitor",
+                                                                          "riser_b/riser_monitor"},
+                          timeout_s=5.0)
 
 
 def test_synthetic_heave_follows_sim_time(ros):
@@ -283,3 +292,37 @@ def test_monitor_node_logs_a_changing_status_line(ros, floquet_path):
                           timeout_s=10.0), mon.lines
     assert "a 3.00 m" in mon.last_line and "Omega 1.600 rad/s" in mon.last_line
     assert "max stress" in mon.last_line
+
+
+def test_simulator_publishes_stress_coloured_markers(ros, floquet_path):
+    from visualization_msgs.msg import Marker, MarkerArray
+    nodes = build(ros, floquet_path)
+    probe = ros.create_node("marker_probe")
+    markers = ros.collect(probe, MarkerArray, "riser/markers", qos=1)
+    feed = HeaveFeeder(ros, input_node=nodes["heave_estimator"])
+    feed.wait_matched(2)
+    feed.harmonic(1.0, 1.0, 0.0, 10.0, rate_hz=5.0)
+    assert ros.spin_until(lambda: markers, timeout_s=5.0)
+    line = markers[-1].markers[0]
+    assert line.type == Marker.LINE_STRIP and len(line.points) == len(line.colors) == 101
+    assert line.points[0].z == 0.0 and line.points[-1].z == -PARAMS.length_m
+    assert all(0.0 <= c.r <= 1.0 and 0.0 <= c.g <= 1.0 for c in line.colors)
+
+
+def test_estimator_accepts_plain_float64_heave(ros):
+    from riser_msgs.msg import HeaveEstimate
+    from std_msgs.msg import Float64
+    from riser_monitor.nodes._common import sensor_qos
+    from riser_monitor.nodes.heave_estimator import HeaveEstimatorNode
+    node = ros.adopt(HeaveEstimatorNode(context=ros.context, parameter_overrides=[
+        P("input_type", "float64"), P("estimate_period_s", 0.02)]))
+    got = ros.collect(ros.create_node("probe"), HeaveEstimate, "heave/estimate")
+    pub = ros.create_node("float_feeder").create_publisher(Float64, "platform/heave", sensor_qos(10))
+    assert ros.wait_for_subscribers(pub, 1, timeout_s=10.0)
+    for i in range(30):
+        before = node.received
+        pub.publish(Float64(data=0.1 * i if i != 13 else math.nan))
+        assert ros.spin_until(lambda: node.received > before, timeout_s=5.0)
+    assert ros.spin_until(lambda: got and got[-1].sample_count + got[-1].rejected_total == 30,
+                          timeout_s=5.0)
+    assert got[-1].rejected_total == 1                   # the NaN; stamps came from the node clock

@@ -166,3 +166,39 @@ def test_forward_lookahead_predicts_stress(floquet_map, critical):
     assert math.isfinite(s.predicted_max_bending_stress_pa) and s.predicted_max_bending_stress_pa > 0
     # the forward copy left the real-time model untouched
     assert s.simulated_time_s == pytest.approx(s.stamp_s, abs=1e-9)
+
+
+def test_a_long_dropout_holds_the_model_still_instead_of_inventing_heave(floquet_map, critical):
+    pipe = MonitorPipeline(PARAMS, config(max_bridge_s=10.0, subtract_mean=False),
+                           floquet_map=floquet_map, critical_set_down_m=critical)
+    src = HarmonicHeave(amplitude_m=0.5, frequency_rad_s=1.0)
+    t = np.concatenate((np.arange(0.0, 30.0, 0.2), np.arange(90.0, 120.0, 0.2)))
+    out = pipe.run(t, src.heave_m(t))
+    s = last(out, RiserStateSummary)
+    gap = 90.0 - t[t < 30.0][-1]
+    # the model's clock skipped the 60 s dropout; it saw every sample before and after it
+    assert s.simulated_time_s == pytest.approx(s.stamp_s - gap, abs=1e-9)
+    assert s.heave_m == pytest.approx(src.heave_m(s.stamp_s), abs=1e-9)
+
+
+def test_build_up_scenario_raises_the_alarm_step_by_step(floquet_map, critical):
+    from riser_monitor.physics.seastate import build_up_scenario
+    pipe = MonitorPipeline(PARAMS, config(window_s=40.0), floquet_map=floquet_map,
+                           critical_set_down_m=critical)
+    src = build_up_scenario(hold_s=80.0, ramp_s=40.0, noise_std_m=0.05, seed=2)
+    t = np.arange(0.0, 360.0, 0.2)
+    out = pipe.run(t, src.sample(t))
+    alarms = [o for o in out if isinstance(o, AlarmOutput)]
+    at = {round(a.stamp_s): a for a in alarms}
+
+    def level_near(t_s):
+        return at[min(at, key=lambda k: abs(k - t_s))]
+
+    assert level_near(78).level == AlarmLevel.OK                      # 0.5 m, 1.6 rad/s held
+    assert level_near(198).level == AlarmLevel.WARN                   # 3.0 m, 1.6 rad/s held
+    assert level_near(198).regime == Regime.PARAMETRIC_RESONANCE
+    assert level_near(355).level == AlarmLevel.ALARM                  # 4.5 m, 1.5 rad/s held
+    assert level_near(355).regime == Regime.SUPERCRITICAL_LOCAL_BUCKLING
+    # the levels only rise along a building sea state (hysteresis: no flicker back)
+    levels = [int(a.level) for a in alarms if a.level != AlarmLevel.STALE]
+    assert levels == sorted(levels)

@@ -7,6 +7,7 @@ recorder process.  The replayer publishes a bag back with the recorded timing.
 """
 from __future__ import annotations
 
+import json
 import math
 import os
 import signal
@@ -330,3 +331,57 @@ def test_truncated_bag_replays_up_to_the_cut_with_a_warning(ros, tmp_path):
     assert rp.reader.truncated and "truncated" in rp.reader.warnings[0]
     assert ros.spin_until(lambda: rp.done.is_set() and len(got) == len(expected), 10.0)
     assert [m.point.z for m in got] == [_heave_msg(i).point.z for i in range(len(expected))]
+
+
+# ------------------------------------------------------------------ sample bags, live nodes
+BAGS = ROOT / "bags"
+_MANIFEST = (json.loads((BAGS / "manifest.json").read_text())
+             if (BAGS / "manifest.json").exists() else {})
+SAMPLE_BAGS = sorted(n for n, e in _MANIFEST.items() if (BAGS / e["file"]).exists())
+LEVEL_NAMES = {0: "ok", 1: "warn", 2: "alarm", 3: "critical", 4: "stale"}
+REPLAY_RATE = 25.0
+
+
+@pytest.mark.skipif(not SAMPLE_BAGS, reason="no sample bags (run bags/generate.py)")
+@pytest.mark.parametrize("name", SAMPLE_BAGS)
+def test_replaying_a_sample_bag_drives_the_live_nodes_to_its_verdict(ros, name):
+    """Heave + /clock from the bag into fresh live nodes (use_sim_time) at 25x: the alarm they
+    reach is the one recorded for the scenario, and the offline pipeline agrees.
+
+    (The full alarm sequence live vs offline is compared in test_offline_analysis.py against
+    the lock-step recording, where no sample is dropped.)"""
+    from rclpy.parameter import Parameter
+    from riser_msgs.msg import RegimeAlarm
+
+    from riser_monitor.bag.offline import analyze_bag
+    from riser_monitor.nodes.alarm import AlarmNode
+    from riser_monitor.nodes.heave_estimator import HeaveEstimatorNode
+    from riser_monitor.nodes.replay import ReplayNode
+    from riser_monitor.nodes.simulator import SimulatorNode
+    from riser_monitor.nodes.stability import StabilityNode
+
+    entry = _MANIFEST[name]
+    bag = BAGS / entry["file"]
+    sim = [Parameter("use_sim_time", value=True)]
+    nodes = [ros.adopt(cls(context=ros.context, parameter_overrides=list(sim)))
+             for cls in (HeaveEstimatorNode, StabilityNode, SimulatorNode, AlarmNode)]
+    probe = ros.create_node("alarm_probe")
+    alarms = ros.collect(probe, RegimeAlarm, "riser/alarm")
+    rp = ros.adopt(ReplayNode(context=ros.context, parameter_overrides=[
+        Parameter("bag", value=str(bag)), Parameter("topics", value=["/platform/heave"]),
+        Parameter("rate", value=REPLAY_RATE), Parameter("clock", value=True),
+        Parameter("clock_rate_hz", value=10.0 * REPLAY_RATE), Parameter("start_delay_s", value=1.0)]))
+    assert ros.spin_until(rp.done.is_set, entry["duration_s"] / REPLAY_RATE * 3 + 30.0)
+    ros.spin_for(0.5)
+    assert alarms, "no alarm from the live nodes"
+    final = alarms[-1]
+    expected = entry["live_final_alarm"]
+    assert (LEVEL_NAMES[final.level], final.regime_label) == (expected["level"], expected["regime"])
+    if entry["paper_regime"]:
+        assert final.regime_label == entry["paper_regime"]
+    offline = analyze_bag(bag, progress=False)
+    assert (offline.final_level, offline.final_regime) == (LEVEL_NAMES[final.level], final.regime_label)
+    # at 25x on a shared machine the single-threaded executor may drop best-effort heave
+    # samples (sensor-data QoS, as from a real sensor); the verdict must hold regardless
+    n = entry["topics"]["/platform/heave"]["messages"]
+    assert nodes[0].received >= 0.5 * n, f"{nodes[0].received} of {n} heave samples arrived"

@@ -263,9 +263,10 @@ class SimulatorStage:
                 self._tb, self._hb = [t], [h - self._mean_m]
                 continue
             if t - self._tb[-1] > self.config.max_bridge_s:
-                # a long dropout: do not invent heave for it; hold the model still across the gap
-                now = self.sim_data_time_s
-                self._t0 += t - max(now, self._tb[-1])
+                # a long dropout: do not invent heave for it.  Simulate up to the last sample
+                # before the gap, then hold the model still across the gap (its clock skips it)
+                self._advance_buffer()
+                self._t0 += t - self.sim_data_time_s
                 self._tb, self._hb = [t], [h - self._mean_m]
                 continue
             self._tb.append(t)
@@ -290,12 +291,19 @@ class SimulatorStage:
         """Advance the model to the newest buffered sample; returns the new state."""
         if not self._tb:
             return None
-        now = self.sim_data_time_s
         t_new = self._tb[-1]
-        duration = t_new - now
         self._next_state_s = t_new + self.config.state_period_s
-        if duration <= 1e-9:
+        if not self._advance_buffer():
             return None
+        return self.summary(t_new)
+
+    def _advance_buffer(self) -> bool:
+        """Run the model through the buffered samples; False when there was nothing to run."""
+        if not self._tb:
+            return False
+        duration = self._tb[-1] - self.sim_data_time_s
+        if duration <= 1e-9:
+            return False
         tb = np.asarray(self._tb)
         hb = np.asarray(self._hb)
         t0 = self._t0
@@ -306,7 +314,7 @@ class SimulatorStage:
         self.sim.advance(duration, heave)
         # keep the newest sample: it starts the next interpolation interval
         self._tb, self._hb = [self._tb[-1]], [self._hb[-1]]
-        return self.summary(t_new)
+        return True
 
     def summary(self, stamp_s: float) -> RiserStateSummary:
         sim = self.sim
@@ -324,7 +332,7 @@ class SimulatorStage:
             max_bending_stress_pa=float(abs(s[js])), max_bending_stress_depth_m=float(z[js]),
             peak_deflection_m=sim.peak_deflection_m, peak_bending_stress_pa=sim.peak_bending_stress_pa,
             max_slope_squared=sim.max_slope_squared,
-            validity_exceeded=bool(sim.validity_exceeded or look.validity_exceeded),
+            validity_exceeded=bool(sim.validity_exceeded),
             validity_limit=0.2,
             predicted_max_deflection_m=look.max_deflection_m,
             predicted_max_bending_stress_pa=look.max_bending_stress_pa,

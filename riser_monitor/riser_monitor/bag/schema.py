@@ -36,6 +36,7 @@ _PRIMITIVE_TYPES = frozenset({
     "bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16",
     "int32", "uint32", "int64", "uint64", "string"})
 _MAX_DEPTH = 50
+_SOURCE_ROOT = Path(__file__).resolve().parents[3]  # <repo>/riser_monitor/riser_monitor/bag
 
 
 class DefinitionNotFoundError(LookupError):
@@ -109,6 +110,10 @@ class DefinitionSource:
             candidate = prefix / "share" / package
             if candidate.is_dir():
                 return candidate
+        # not installed: a source checkout of this repository (riser_msgs/ beside riser_monitor/)
+        source = _SOURCE_ROOT / package
+        if (source / "package.xml").is_file() and (source / "msg").is_dir():
+            return source
         raise DefinitionNotFoundError(
             f"package {package!r} not found in the ament prefixes "
             f"{[str(p) for p in self.prefixes]} (is the workspace sourced?)")

@@ -177,6 +177,8 @@ class BagWriter:
             type_hash = self.definitions.type_hash(type_name)
         rec = TopicRecord(topic, type_name, definition, tuple(offered_qos), type_hash)
         self.topics[topic] = rec
+        if self._file is not None:
+            self._channel_id(rec)  # listed in the file even before its first message (as rosbag2)
         return rec
 
     def _channel_id(self, rec: TopicRecord) -> int:
@@ -272,6 +274,8 @@ class BagWriter:
             for rec in self.topics.values():
                 rec.message_count = 0
             self._file = _OpenFile(stats, stream, writer, last_flush_s=self._clock())
+            for rec in self.topics.values():
+                self._channel_id(rec)
             # declare metadata version 9 up front, so that a file cut short still says it
             writer.add_metadata(METADATA_NAME, {METADATA_KEY: self._metadata_yaml(stats)})
             stream.flush()

@@ -13,11 +13,19 @@ import sys
 SUBCOMMANDS = ("modes", "buckling", "floquet", "maps", "simulate", "nlmaps")
 
 
+class OneLineErrorParser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line on stderr (no usage block), exit code 2."""
+
+    def error(self, message: str):  # noqa: D102 - argparse API
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineErrorParser(
         prog="analysis",
         description="Riser stability analysis (Kuiper, Brugmans & Metrikine 2008), SI units.")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND",
+                                parser_class=OneLineErrorParser)
     sub.required = True
     for name in SUBCOMMANDS:
         try:

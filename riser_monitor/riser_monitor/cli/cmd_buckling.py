@@ -36,12 +36,13 @@ def run(parser, args) -> int:
         "bottom_tension_zero_set_down_m": params.bottom_tension_n / params.k_n_m,
         "compensator_stiffness_n_m": params.k_n_m,
         "tension_model": model.name,
-        **critical_kappa(params, a),
         "fingerprint": params.fingerprint(),
     }
     text = (f"critical set-down a_crit = {a:.6f} m  "
-            + "  ".join(f"[{m}: {v:.9f} m]" for m, v in values.items())
-            + f"\nkappa = k a L^2/EI = {result['kappa']:.6g}, psi(bottom) = {result['psi_bottom']:.4f}, "
-            f"compressed length {result['compressed_length_m']:.2f} m")
+            + "  ".join(f"[{m}: {v:.9f} m]" for m, v in values.items()))
+    if model.name == "inextensible":      # these groups assume a depth-uniform tension drop k a
+        result.update(critical_kappa(params, a))
+        text += (f"\nkappa = k a L^2/EI = {result['kappa']:.6g}, psi(bottom) = "
+                 f"{result['psi_bottom']:.4f}, compressed length {result['compressed_length_m']:.2f} m")
     common.emit(result, args.json, text)
     return 0

@@ -9,8 +9,11 @@ from riser_monitor.cli._stability_common import positive_int
 
 
 def _default_img_dir() -> Path:
-    # docs/img of the source checkout (riser_monitor/riser_monitor/cli -> repo root)
-    return Path(__file__).resolve().parents[3] / "docs" / "img"
+    """docs/img of the source checkout (symlink installs resolve there), else ./docs/img."""
+    root = Path(__file__).resolve().parents[3]
+    if (root / "docs").is_dir() and (root / "riser_monitor" / "setup.py").is_file():
+        return root / "docs" / "img"
+    return Path.cwd() / "docs" / "img"
 
 
 def add_parser(subparsers):

@@ -47,5 +47,8 @@ def run(parser, args) -> int:
         result["max_relative_difference"] = float(np.max(np.abs(fd / modes.omega_rad_s - 1)))
     text = "\n".join(f"mode {n:2d}: omega = {w:.6f} rad/s  (period {2 * np.pi / w:8.2f} s)"
                      for n, w in enumerate(modes.omega_rad_s, start=1))
+    if args.check:
+        text += (f"\nfinite differences (4000 segments): max relative difference "
+                 f"{result['max_relative_difference']:.2e}")
     common.emit(result, args.json, text)
     return 0

@@ -86,7 +86,7 @@ class MonitorNode(Node):
         sim = ""
         if self.state is not None:
             sim = f" | sim {self.state.max_deflection_m:.2f} m"
-        stress_txt = (f"{stress / 1e6:.0f} MPa ({a.stress_utilization:.2f} sigma_y)"
+        stress_txt = (f"{stress / 1e6:.1f} MPa ({a.stress_utilization:.2f} sigma_y)"
                       if math.isfinite(stress) else "n/a")
         return (f"[{level}] {a.regime_label} | a {a.amplitude_m:.2f} m, Omega "
                 f"{a.frequency_rad_s:.3f} rad/s | max stress {stress_txt}{sim} | {a.reason}")

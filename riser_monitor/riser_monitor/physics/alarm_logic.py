@@ -5,7 +5,7 @@ Level policy (raw level of one update, highest rule wins; docs/nodes.md repeats 
 * STALE    no heave estimate yet, the newest heave sample older than ``stale_after_s``, or the
            estimate not valid / of quality below ``min_quality``: nothing trustworthy to judge.
 * CRITICAL stress utilization sigma / sigma_y >= ``critical_utilization`` (1.0: yield, paper
-           section 5), or regime STATIC_BUCKLING, or the simulated/predicted response left the
+           section 5), or regime STATIC_BUCKLING, or the simulated riser is NOW beyond the
            small-rotation model ((dw/dz)^2 > 0.2, section 4.1: the paper plots such points
            beyond yield, 5e8 Pa).
 * ALARM    local dynamic buckling predicted (sub- or super-critical, sections 4.3-4.4: "a real
@@ -140,7 +140,9 @@ def judge(policy: AlarmPolicy, yield_stress_pa: float, now_s: float,
         if state.predicted_regime != Regime.UNKNOWN:
             regime = state.predicted_regime
         predicted = state.predicted_max_bending_stress_pa
-        validity = bool(state.validity_exceeded)
+        # NOW beyond the small-rotation limit (the message's validity_exceeded is sticky since
+        # start and would latch the alarm forever after one excursion)
+        validity = bool(state.max_slope_squared > state.validity_limit)
     if stability.regime == Regime.STATIC_BUCKLING:
         regime = Regime.STATIC_BUCKLING
     stresses = [s for s in (predicted, simulated_stress_pa) if math.isfinite(s)]

@@ -298,3 +298,29 @@ def static_buckling_map(pretension_factors, stiffnesses_n_m, base_params: RiserP
             progress(i + 1, fs.size)
     return BucklingMap(pretension_factor=fs, compensator_stiffness_n_m=ks,
                        critical_set_down_m=out, base_params=base, method=method)
+
+
+def critical_set_down_free_sway_m(params: RiserParams, segments: int = 20000) -> float:
+    """Critical set-down [m] WITHOUT the condition eta(0) = eta(1) (i.e. C = 0 in eq. 19).
+
+    Explains the paper's 3.14 m (docs/physics-stability.md): dropping the particular
+    (C4) part of eq. (19) leaves ``theta'' = T(xi) theta`` with theta'(0) = theta'(1) = 0,
+    the buckling of a riser whose ends may sway relative to each other.  Solved here as
+    the Sturm-Liouville problem ``-EI theta'' + T_0 theta = P theta`` (Neumann ends) by
+    second-order finite differences; for psi_top >> 1 its root is psi_bottom = a'_1 =
+    -1.0188 (first zero of Ai').  Not used for any verdict: eq. (18) with the hinged
+    conditions (5) is ``critical_set_down_m``.
+    """
+    from scipy.linalg import eigvalsh_tridiagonal
+
+    L, EI = params.length_m, params.bending_stiffness_n_m2
+    h = L / segments
+    z = np.linspace(0.0, L, segments + 1)
+    w = np.ones(segments + 1)
+    w[0] = w[-1] = 0.5                      # trapezoid weights of the Neumann ends
+    diag = 2.0 * EI / h**2 * w + params.static_tension_n(z) * w
+    off = -EI / h**2 * np.ones(segments)
+    # K theta = P W theta  ->  W^-1/2 K W^-1/2 (symmetric tridiagonal)
+    s = 1.0 / np.sqrt(w)
+    p = eigvalsh_tridiagonal(diag * s * s, off * s[:-1] * s[1:], select="i", select_range=(0, 0))
+    return float(p[0]) / params.k_n_m

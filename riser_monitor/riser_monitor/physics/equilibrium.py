@@ -16,7 +16,9 @@ over the riser of |w|.  The run stops
   ``tail_windows`` window maxima differs from the mean of the ``tail_windows`` before by less
   than ``settle_rtol`` (a block mean, so that an irregular pulse train, whose window maxima
   scatter, still settles), or
-* at ``max_duration_s`` with ``settled = False`` (slow growth near a stability boundary).
+* at ``max_duration_s`` with ``settled = False`` (slow growth or decay near a stability
+  boundary); if the envelope is then still falling (block mean down by more than 1 % and the
+  last window the smallest of the last 2 x ``tail_windows``) the regime is *stable*.
 
 The equilibrium values are maxima over the last ``tail_windows`` windows (the initial
 20 m deflection of eq. 20 never enters them).
@@ -200,6 +202,12 @@ def dynamic_equilibrium(params: RiserParams, omega_rad_s: float, amplitude_m: fl
                 break
     if progress:
         print(file=sys.stderr)
+    # ran out of time: still decaying (block mean falling by more than 1 %) counts as stable
+    decaying = False
+    if not (settled or decayed) and len(peaks) >= 2 * tail_windows:
+        A = float(np.mean(peaks[-tail_windows:]))
+        B = float(np.mean(peaks[-2 * tail_windows:-tail_windows]))
+        decaying = A < 0.99 * B and peaks[-1] <= min(peaks[-2 * tail_windows:])
     tail = 1 if decayed else min(tail_windows, len(env))
     envelope = np.max(np.array(env[-tail:]), axis=0)
     senvelope = np.max(np.array(senv[-tail:]), axis=0)
@@ -225,7 +233,7 @@ def dynamic_equilibrium(params: RiserParams, omega_rad_s: float, amplitude_m: fl
     zone = bc.compression_zone_mask(sim.disc.z_half_m)
     w_tot = float(np.sum(wk))
     bed_share = float(np.sum(wk[zone]) / w_tot) if (w_tot > 0 and np.any(zone)) else 0.0
-    regime = classify_regime(decayed=decayed, statically_unstable_mean=bc.statically_unstable_mean,
+    regime = classify_regime(decayed=decayed or decaying, statically_unstable_mean=bc.statically_unstable_mean,
                              compression_at_sea_bed=bc.compression_at_sea_bed,
                              statically_unstable_at_set_down=bc.statically_unstable_at_set_down,
                              silent_fraction_09=sf, compression_zone_work_share=bed_share,
