@@ -339,3 +339,16 @@ def test_reader_refuses_non_mcap_non_ros2_and_undecodable(tmp_path, definitions)
         r.decoder("/platform/heave")(first.data)
     with pytest.raises(MissingTopicError, match="no topic '/nope'"):
         r.require_topic("/nope")
+
+
+def test_bag_layer_imports_no_rclpy():
+    """physics <- bag <- nodes: the writer, reader and offline analysis work without ROS."""
+    import subprocess
+    import sys
+    code = ("import sys; import riser_monitor.bag.writer, riser_monitor.bag.reader, "
+            "riser_monitor.bag.offline, riser_monitor.bag.schema, riser_monitor.bag.qos; "
+            "print('rclpy' in sys.modules)")
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "riser_monitor"))
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip().splitlines()[-1] == "False"

@@ -27,6 +27,12 @@ def _ea_and_mass(p: RiserParams):
     return p.youngs_modulus_pa * area, mass
 
 
+def _compensator_spring(p: RiserParams) -> float:
+    """k_c from 1/k = 1/k_c + L/EA: k (eq. 17) is compensator and riser in series."""
+    ea, _ = _ea_and_mass(p)
+    return 1.0 / (1.0 / p.k_n_m - p.length_m / ea)
+
+
 # ---- the issue's figures ------------------------------------------------------------------
 def test_axial_wave_speed_and_bottom_amplification_match_the_issue():
     model = tension_model_for(EXT)
@@ -38,14 +44,19 @@ def test_axial_wave_speed_and_bottom_amplification_match_the_issue():
     g = model.harmonic_shape(np.array([0.0, EXT.length_m]), 1.65)
     assert g[1] / g[0] == pytest.approx(1.0 / math.cos(beta_l), rel=1e-12)
     assert g[1] / g[0] == pytest.approx(1.39, abs=0.005)                  # issue: ~1.39x at the bottom
+    # relative to the paper's uniform k a: the top sees 3 % less, the sea bed 35 % more
+    assert g[0] == pytest.approx(0.968, abs=0.001)
+    assert g[1] == pytest.approx(1.346, abs=0.001)
 
 
 def test_first_axial_resonance_lies_above_the_papers_frequency_range():
     model = tension_model_for(EXT)
     w1 = model.first_resonance_rad_s
-    assert 2.2 < w1 < 4.0                     # 3.54 rad/s: 1.6x the top of the paper's range
+    assert 2.2 < w1 < 4.0                     # 3.56 rad/s: 1.6x the top of the paper's range
     x = w1 * EXT.length_m / model.wave_speed_m_s
-    assert x * math.cos(x) + model.epsilon * math.sin(x) == pytest.approx(0.0, abs=1e-12)
+    ea, _ = _ea_and_mass(EXT)
+    eps_c = _compensator_spring(EXT) * EXT.length_m / ea     # the compensator's own spring holds the top
+    assert x * math.cos(x) + eps_c * math.sin(x) == pytest.approx(0.0, abs=1e-12)
     z = np.array([EXT.length_m])
     assert abs(model.harmonic_shape(z, w1 * (1 - 1e-6))[0]) > 1e4   # the standing wave blows up
     with pytest.raises(ValueError, match="axial resonance"):
@@ -64,10 +75,10 @@ def test_mode_roots_are_the_roots_and_are_ordered():
 @pytest.mark.parametrize("omega", [0.3, 1.65, 2.2, 3.0])
 def test_closed_form_satisfies_the_axial_wave_equation_and_its_boundary_conditions(omega):
     """T = k a g obeys T'' + beta^2 T = 0, T'(L) = 0 (u(L) = 0 => u_tt = EA u_zz / m = 0 there)
-    and the spring top T(0) = k (a - u(0)) with u(0) = int_0^L T / EA dz (u = 0 at the bottom)."""
+    and the spring top T(0) = k_c (a - u(0)) with u(0) = int_0^L T / EA dz (u = 0 at the bottom)."""
     model = tension_model_for(EXT)
     ea, _ = _ea_and_mass(EXT)
-    L, k = EXT.length_m, EXT.k_n_m
+    L, k, kc = EXT.length_m, EXT.k_n_m, _compensator_spring(EXT)
     beta = omega / model.wave_speed_m_s
     z = np.linspace(0.0, L, 4001)
     dz = z[1] - z[0]
@@ -77,21 +88,22 @@ def test_closed_form_satisfies_the_axial_wave_equation_and_its_boundary_conditio
     g_z_bottom = (3 * g[-1] - 4 * g[-2] + g[-3]) / (2 * dz)
     assert abs(g_z_bottom) < 1e-6 * beta * np.max(np.abs(g))
     top_displacement_per_a = k / ea * np.trapezoid(g, z)       # u(0) / a
-    assert g[0] == pytest.approx(1.0 - top_displacement_per_a, rel=1e-7)
+    assert k * g[0] == pytest.approx(kc * (1.0 - top_displacement_per_a), rel=1e-7)
 
 
 @pytest.mark.parametrize("omega", [0.5, 1.65, 2.2])
 def test_closed_form_matches_an_independent_boundary_value_solution(omega):
-    """solve_bvp on m U'' = -m Omega^2 U ... i.e. U'' + beta^2 U = 0, U(L) = 0, -EA U'(0) = k (a - U(0))."""
+    """solve_bvp on U'' + beta^2 U = 0, U(L) = 0, -EA U'(0) = k_c (a - U(0)) (compensator spring k_c)."""
     ea, mass = _ea_and_mass(EXT)
     L, k, a = EXT.length_m, EXT.k_n_m, 1.0
+    kc = _compensator_spring(EXT)
     beta2 = omega**2 * mass / ea
 
     def rhs(z, y):
         return np.vstack([y[1], -beta2 * y[0]])
 
     def bc(y0, yl):
-        return np.array([-ea * y0[1] - k * (a - y0[0]), yl[0]])
+        return np.array([-ea * y0[1] - kc * (a - y0[0]), yl[0]])
 
     z = np.linspace(0.0, L, 201)
     sol = solve_bvp(rhs, bc, z, np.zeros((2, z.size)), tol=1e-10, max_nodes=100000)
@@ -115,18 +127,49 @@ def test_extensible_tends_to_inextensible_as_ea_grows():
     assert errors[1] / errors[2] == pytest.approx(100.0, rel=0.05)
 
 
-def test_low_frequency_limit_is_two_springs_in_series_not_the_paper():
-    """Omega -> 0: g -> 1 / (1 + k L / EA) uniformly; for Table 1 that is 0.888, not 1."""
-    ea, _ = _ea_and_mass(EXT)
-    series = 1.0 / (1.0 + EXT.k_n_m * EXT.length_m / ea)
+def test_low_frequency_limit_is_the_papers_quasi_static_tension():
+    """Omega -> 0: g -> 1 (k = L W_a / a_c is the tuned total stiffness of compensator and riser).
+
+    Expanding the closed form for small x = beta L:
+    g - 1 = x^2 [(1/2 - eps/3) - (1 - z/L)^2 / 2] + O(x^4), so max_z |g - 1| <= x^2 / 2.
+    Table 1: x = 4.65e-3 at 0.01 rad/s, bound 1.08e-5 (the brief's 1e-3 is far looser)."""
+    ea, mass = _ea_and_mass(EXT)
     model = tension_model_for(EXT)
     z = np.linspace(0.0, EXT.length_m, 51)
-    for omega, tol in ((1e-2, 1e-4), (1e-3, 1e-6), (0.0, 1e-15)):
-        assert np.max(np.abs(model.harmonic_shape(z, omega) / series - 1.0)) < tol
-    assert series == pytest.approx(0.888, abs=0.001)
-    # the relative gap to the paper vanishes with the compliance k L / EA
-    soft = tension_model_for(EXT.replace(compensator_stiffness_n_m=EXT.k_n_m / 1e4))
-    assert np.max(np.abs(soft.harmonic_shape(z, 1e-3) - 1.0)) < 2e-5
+    assert np.max(np.abs(model.harmonic_shape(z, 0.0) - 1.0)) < 1e-15          # exact at rest
+    errors = []
+    for omega in (1e-2, 1e-3):
+        x = omega * EXT.length_m * math.sqrt(mass / ea)
+        err = np.max(np.abs(model.harmonic_shape(z, omega) - 1.0))
+        assert err <= 0.5 * x**2 * (1.0 + 1e-3)
+        errors.append(err)
+    assert errors[0] < 1e-3
+    assert errors[0] / errors[1] == pytest.approx(100.0, rel=1e-3)             # O(Omega^2)
+    # a stiffer compensator (larger k L / EA) keeps the limit: g(., 0) = 1 for any k < EA / L
+    stiff = tension_model_for(EXT.replace(compensator_stiffness_n_m=0.5 * ea / EXT.length_m))
+    assert np.max(np.abs(stiff.harmonic_shape(z, 1e-3) - 1.0)) < 1e-6
+
+
+def test_compensator_spring_from_the_total_stiffness_and_refusal_without_one():
+    model = tension_model_for(EXT)
+    ea, _ = _ea_and_mass(EXT)
+    kc = _compensator_spring(EXT)
+    assert model.compensator_spring_n_m == pytest.approx(kc, rel=1e-12)
+    assert kc / EXT.k_n_m == pytest.approx(1.145, abs=0.001)               # Table 1: 1 / (1 - 0.1265)
+    for k in (ea / EXT.length_m, 2.0 * ea / EXT.length_m):
+        with pytest.raises(ValueError, match="compensator_stiffness_n_m"):
+            tension_model_for(EXT.replace(compensator_stiffness_n_m=k))
+
+
+def test_static_buckling_with_the_extensible_riser_equals_the_papers():
+    """Quasi-statically both models carry T_d = k h, so the static-buckling set-down is the
+    same (paper section 3: 3.14 m; the eigen method of buckling.py gives 3.214 m)."""
+    from riser_monitor.physics.buckling import critical_set_down_m
+
+    ext = critical_set_down_m(EXT, method="eigen")
+    inext = critical_set_down_m(TABLE1, method="eigen")
+    assert ext == pytest.approx(inext, rel=0.005)
+    assert inext == pytest.approx(3.214, abs=0.005)
 
 
 # ---- time domain ----------------------------------------------------------------------------
@@ -137,7 +180,7 @@ def test_quasi_static_heave_is_exact_with_any_number_of_modes():
         h = 2.5
         x_static = np.linalg.solve(ss.a, -ss.b * h) if n else np.zeros(0)
         tension = ss.tension_n(x_static, h)
-        expected = EXT.k_n_m * h * tension_model_for(EXT).static_shape_value
+        expected = EXT.k_n_m * h          # the quasi-static tension change is the paper's k h
         assert np.max(np.abs(tension / expected - 1.0)) < 1e-12
 
 
@@ -234,6 +277,7 @@ def test_modal_model_matches_a_finite_difference_rod_for_irregular_heave():
     p = EXT
     ea, mass = _ea_and_mass(p)
     L, k, S = p.length_m, p.k_n_m, 50
+    kc = _compensator_spring(p)
     dz = L / S
     # unknowns u_0..u_{S-1} (u_S = 0 at the well head), upward
     def rhs(t, y):
@@ -241,7 +285,7 @@ def test_modal_model_matches_a_finite_difference_rod_for_irregular_heave():
         up = np.append(u[1:], 0.0)
         acc = np.empty(S)
         acc[1:] = ea * (up[1:] - 2 * u[1:] + u[:-1]) / dz**2 / mass
-        acc[0] = (k * (_heave(t) - u[0]) + ea * (u[1] - u[0]) / dz) / (0.5 * mass * dz)
+        acc[0] = (kc * (_heave(t) - u[0]) + ea * (u[1] - u[0]) / dz) / (0.5 * mass * dz)
         return np.concatenate([v, acc])
 
     t_eval = np.linspace(30.0, 60.0, 301)

@@ -103,7 +103,9 @@ def test_extensible_axial_states_are_integrated_exactly_beside_the_riser():
     y0 = np.concatenate([ref0.deflection_m[1:S], np.zeros(S - 1), np.zeros(ns)])
     sol = solve_ivp(reference_rhs(ref0.disc, h), (0, T), y0, method="DOP853", rtol=1e-10, atol=1e-10)
     w_ref = sol.y[:S - 1, -1]
-    assert np.max(np.abs(sim.deflection_m[1:S] - w_ref)) < 2e-3 * np.max(np.abs(w_ref))
+    # O(dt^2) of the transverse scheme on a growing resonance (a = 3 m, 1.6 rad/s reaches ~0.94 m
+    # with the extensible riser): measured 4.7e-3 at the default step, 1.2e-3 at half of it
+    assert np.max(np.abs(sim.deflection_m[1:S] - w_ref)) < 6e-3 * np.max(np.abs(w_ref))
     td_ref = ref0.disc.ss_c @ sol.y[2 * (S - 1):, -1] + ref0.disc.ss_d * h(T)
     td = sim.disc.tension_half_n(sim._x, sim.heave_m) - sim.disc.t0_half_n
     # first-order hold: exact for piecewise-linear heave, O((Omega dt)^2) for a sine

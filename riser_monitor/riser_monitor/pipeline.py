@@ -95,12 +95,8 @@ def load_floquet(params: RiserParams, path: str = "") -> tuple[GridMap, str]:
     grid = sm.load_floquet_map(params, path or None)
     if path:
         return grid, Path(path).name
-    name = f"{sm.DEFAULT_MAP}.nc"
-    for spec in sm.floquet_map_specs():      # the shipped file that answered (same search)
-        if spec.params.fingerprint() == grid.fingerprint and (sm.MAPS_DIR / f"{spec.name}.nc").is_file():
-            name = f"{spec.name}.nc"
-            break
-    return grid, name
+    found = sm.find_floquet_map_path(params)  # the shipped file that answered (same search)
+    return grid, (found.name if found is not None else f"{sm.DEFAULT_MAP}.nc")
 
 
 def load_equilibrium(params: RiserParams, path: str = "") -> tuple[GridMap | None, str]:

@@ -186,8 +186,6 @@ class _FileIndex:
                     self.metadata.append(rec)
                 elif isinstance(rec, Footer):
                     break
-            else:  # pragma: no cover
-                pass
         if not self.truncated:
             # no footer magic but every record whole: cut exactly between records
             self.truncated = True
@@ -334,12 +332,6 @@ class BagReader:
                 yield from self._messages_indexed(ix, wanted)
             else:
                 yield from self._messages_scan(ix, wanted)
-
-    @staticmethod
-    def _schema_name(ix: _FileIndex, channel_id: int) -> tuple[str, str]:
-        ch = ix.channels[channel_id]
-        sc = ix.schemas.get(ch.schema_id)
-        return ch.topic, (sc.name if sc else "")
 
     def _messages_indexed(self, ix: _FileIndex, wanted) -> Iterator[BagMessage]:
         with open(ix.path, "rb") as fh:

@@ -23,7 +23,7 @@ import re
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterable, Mapping
+from typing import Mapping
 
 DELIMITER = "=" * 80 + "\n"
 
@@ -90,7 +90,10 @@ class DefinitionSource:
     """Finds ``.msg`` files and builds full definitions (cached per type).
 
     ``share_dirs`` maps a package name to its share directory and wins over the prefixes (used
-    to point at a source tree, e.g. ``{"riser_msgs": Path("riser_msgs")}``).
+    to point at a source tree, e.g. ``{"riser_msgs": Path("riser_msgs")}``).  A package found in
+    no prefix is looked for last in this repository's source tree (``<repo>/<package>/msg``),
+    so offline analysis works in a checkout that is not built; rosidl installs those files
+    unchanged.
     """
 
     prefixes: list[Path] = field(default_factory=ament_prefixes)

@@ -29,7 +29,6 @@ warning.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import threading
 import time

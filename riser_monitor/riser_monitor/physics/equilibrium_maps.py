@@ -21,6 +21,7 @@ import numpy as np
 
 from .equilibrium import DEFAULT_MAX_DURATION_S, dynamic_equilibrium
 from .gridstore import GridMap, MapMismatchError
+from .map_index import find_maps, shipped_listing
 from .params import RiserParams
 
 MAP_DIR = Path(__file__).resolve().parent.parent / "data" / "maps"
@@ -113,27 +114,39 @@ def equilibrium_map(params: RiserParams, omega_grid=PAPER_OMEGA_GRID, amplitude_
                    units=dict(VARIABLES))
 
 
-def load_equilibrium_map(params: RiserParams, path: str | os.PathLike | None = None) -> GridMap:
+def find_equilibrium_map_path(params: RiserParams, maps_dir: str | os.PathLike | None = None) -> Path | None:
+    """The shipped equilibrium map file made for exactly this riser (fingerprint), or None.
+
+    Several matches (same riser, other S): the one with the most segments.
+    """
+    found = find_maps(Path(maps_dir) if maps_dir is not None else MAP_DIR, "equilibrium",
+                      params.fingerprint())
+    return max(found, key=lambda e: e.segments).path if found else None
+
+
+def load_equilibrium_map(params: RiserParams, path: str | os.PathLike | None = None,
+                         maps_dir: str | os.PathLike | None = None) -> GridMap:
     """The shipped equilibrium map for this riser (or the map at ``path``).
 
+    Without ``path``: the file in ``maps_dir`` (default data/maps) whose stored fingerprint
+    equals ``params.fingerprint()`` (riser and tension model; the largest S if several).
     Raises MapMismatchError if the map at ``path`` (or every shipped map) was made for
-    another riser; FileNotFoundError if there is none.
+    another riser, listing what is shipped; FileNotFoundError if there is none at all.
     """
     if path is not None:
         return GridMap.load(path, expected=params)
-    files = sorted(MAP_DIR.glob("equilibrium_*.nc"))
-    if not files:
-        raise FileNotFoundError(f"no equilibrium maps shipped in {MAP_DIR}")
-    best = None
-    for f in files:
-        try:
-            g = GridMap.load(f, expected=params)
-        except MapMismatchError:
-            continue
-        if best is None or int(g.metadata.get("segments", 0)) > int(best.metadata.get("segments", 0)):
-            best = g
-    if best is None:
-        raise MapMismatchError(
-            f"none of the shipped equilibrium maps ({', '.join(f.name for f in files)}) was computed "
-            f"for this riser (fingerprint {params.fingerprint()}); run `analysis nlmaps` with its parameters")
-    return best
+    maps_dir = Path(maps_dir) if maps_dir is not None else MAP_DIR
+    found = find_equilibrium_map_path(params, maps_dir)
+    if found is not None:
+        return GridMap.load(found, expected=params)
+    if not any(e.kind == "equilibrium" for e in _index(maps_dir)):
+        raise FileNotFoundError(f"no equilibrium maps shipped in {maps_dir}")
+    raise MapMismatchError(
+        f"none of the shipped equilibrium maps was computed for this riser (fingerprint "
+        f"{params.fingerprint()}, tension model {params.tension_model}); shipped: "
+        f"{shipped_listing(maps_dir, 'equilibrium')}. Run `analysis nlmaps` with its parameters")
+
+
+def _index(maps_dir):
+    from .map_index import map_index
+    return map_index(maps_dir)

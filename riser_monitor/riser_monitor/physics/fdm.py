@@ -102,6 +102,7 @@ class Discretization:
     ss_b: np.ndarray
     ss_c: np.ndarray
     ss_d: np.ndarray
+    ss_c_cols: np.ndarray      # (m,) int64: columns of ss_c that are not all zero
 
     @classmethod
     def build(cls, params: RiserParams, segments: int) -> "Discretization":
@@ -122,7 +123,8 @@ class Discretization:
                    ss_a=np.ascontiguousarray(ss.a, dtype=float),
                    ss_b=np.ascontiguousarray(ss.b, dtype=float),
                    ss_c=np.ascontiguousarray(ss.c, dtype=float),
-                   ss_d=np.ascontiguousarray(ss.d, dtype=float))
+                   ss_d=np.ascontiguousarray(ss.d, dtype=float),
+                   ss_c_cols=np.flatnonzero(np.any(np.asarray(ss.c) != 0.0, axis=0)).astype(np.int64))
 
     @property
     def n_axial_states(self) -> int:
@@ -229,7 +231,7 @@ def axial_hold_matrices(a: np.ndarray, b: np.ndarray, dt: float):
 # ---------------------------------------------------------------------------------------
 # kernels
 # ---------------------------------------------------------------------------------------
-def _verlet_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, ssc, ssd, phi, g0, g1,
+def _verlet_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, ssc, ssd, cols, phi, g0, g1,
                      damp_e, damp_q, damp_e2, damp_q2, peak_w, peak_curv, state, probes, rec_every,
                      rec_out, prof_every, prof_out, td_bottom_out, e_in):
     """n Strang-split Verlet steps, D(dt/2) V(dt) D(dt/2) each.
@@ -238,7 +240,9 @@ def _verlet_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, ssc, ssd, phi, g0
     autonomous, so D(dt/2) D(dt/2) = D(dt)): (damp_e, damp_q) are the half-step factors,
     (damp_e2, damp_q2) the full-step ones.  w, v, acc: (S+1,) updated in place; acc must hold
     a(w) at h[0] on entry; v is the velocity at the chunk's start/end time.
-    h: (nsteps+1,) heave at the step times.  ``state`` = [max_slope2_since_reset, slope2_now]
+    h: (nsteps+1,) heave at the step times.  ``cols``: indices of the columns of ``ssc`` (C)
+    that are not all zero (the axial velocity states do not enter T_d); only those are summed,
+    which gives the same numbers as the full sum C x.  ``state`` = [max_slope2_since_reset, slope2_now]
     (raw (w_{j+1} - w_j)^2).  e_in: (S,) accumulates 0.5 (T_d(t_{n+1}) - T_d(t_n)) (w_{j+1} - w_j)^2
     per half node (work of the tension fluctuation, eq. 1 multiplied by w_t, times dz^2).
     """
@@ -247,10 +251,11 @@ def _verlet_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, ssc, ssd, phi, g0
     th = np.empty(S)
     thp = np.empty(S)
     xn = np.empty(ns)
+    ncol = cols.shape[0]
     for j in range(S):
         t = t0h[j] + ssd[j] * h[0]
-        for a_ in range(ns):
-            t += ssc[j, a_] * x[a_]
+        for ci in range(ncol):
+            t += ssc[j, cols[ci]] * x[cols[ci]]
         thp[j] = t
     nrec = 0
     nprof = 0
@@ -277,8 +282,8 @@ def _verlet_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, ssc, ssd, phi, g0
                 x[a_] = xn[a_]
             for j in range(S):
                 t = t0h[j] + ssd[j] * hn
-                for a_ in range(ns):
-                    t += ssc[j, a_] * x[a_]
+                for ci in range(ncol):
+                    t += ssc[j, cols[ci]] * x[cols[ci]]
                 th[j] = t
         else:
             for j in range(S):
@@ -532,7 +537,7 @@ class RiserSimulator:
         tdb = np.zeros(nrec)
         prof = np.zeros((nprof, d.segments + 1))
         self._kernel(self._w, self._v, self._acc, self._x, h, dt, n, d.bend_coef, d.tens_coef,
-                     d.t0_half_n, d.ss_c, d.ss_d, phi, g0, g1, damp_e, damp_q, damp_e2, damp_q2, self._peak_w,
+                     d.t0_half_n, d.ss_c, d.ss_d, d.ss_c_cols, phi, g0, g1, damp_e, damp_q, damp_e2, damp_q2, self._peak_w,
                      self._peak_curv, self._state, probes, int(record_every), rec,
                      int(profile_every), prof, tdb, self._e_in)
         self.time_s = t0 + duration_s

@@ -9,9 +9,12 @@ Files live in ``riser_monitor/data/maps/`` (package data), one netCDF-3 file per
   (the middle panel of Fig. 3 is the middle panel of Fig. 2: one file)
 * ``buckling_f_k.nc``: critical static set-down over pretension factor f and stiffness k.
 
-``load_floquet_map(params)`` returns the shipped map computed for exactly this riser
-(fingerprint match) and otherwise refuses with ``MapMismatchError`` naming the
-differing parameters.  ``generate_maps`` (``analysis maps``) recomputes them all.
+``load_floquet_map(params)`` returns the shipped map computed for exactly this riser:
+the file in ``data/maps/`` whose stored fingerprint equals ``params.fingerprint()``
+(``map_index``; e.g. ``floquet_a1_13500_extensible.nc`` for the extensible riser), and
+otherwise refuses with ``MapMismatchError`` listing what is shipped and naming the
+parameters that differ from the default map.  ``generate_maps`` (``analysis maps``)
+recomputes the paper's five; ``bench/generate_extensible_maps.py`` the extensible one.
 """
 from __future__ import annotations
 
@@ -24,6 +27,7 @@ import numpy as np
 
 from .buckling import BucklingMap, critical_set_down_m, static_buckling_map
 from .gridstore import GridMap, MapMismatchError
+from .map_index import find_maps, shipped_listing
 from .params import RiserParams
 
 MAPS_DIR = Path(__file__).resolve().parents[1] / "data" / "maps"
@@ -36,7 +40,7 @@ BUCKLING_MAP = "buckling_f_k"
 BUCKLING_F_GRID = np.round(np.linspace(1.1, 2.0, 19), 6)
 BUCKLING_K_FACTORS = np.round(np.linspace(0.25, 3.0, 23), 6)   # k / (L W_a / a_c)
 
-__all__ = ["MapSpec", "floquet_map_specs", "shipped_map_path", "load_floquet_map",
+__all__ = ["MapSpec", "floquet_map_specs", "shipped_map_path", "load_floquet_map", "find_floquet_map_path",
            "load_buckling_map", "generate_maps", "MapMismatchError", "MAPS_DIR"]
 
 
@@ -79,24 +83,42 @@ def shipped_map_path(name: str = DEFAULT_MAP, maps_dir: Path | None = None) -> P
     return path
 
 
+def find_floquet_map_path(params: RiserParams, maps_dir: Path | None = None) -> Path | None:
+    """The shipped Floquet map file made for exactly this riser (fingerprint), or None.
+
+    Several matches (same riser, other N): the one with the most Galerkin modes.
+    """
+    found = find_maps(Path(maps_dir) if maps_dir is not None else MAPS_DIR, "floquet",
+                      params.fingerprint())
+    return max(found, key=lambda e: e.n_modes).path if found else None
+
+
 def load_floquet_map(params: RiserParams, path=None, maps_dir: Path | None = None) -> GridMap:
     """The Floquet map for exactly this riser.
 
     With ``path``: load it, refusing another riser (``MapMismatchError`` names the
-    differing parameters).  Without: the shipped map whose fingerprint matches
-    ``params``; if none matches, the refusal is reported against the default map
-    (Table 1, A1 = 13.5e3, k = L W_a / a_c, inextensible).
+    differing parameters).  Without: the shipped map whose stored fingerprint equals
+    ``params.fingerprint()`` (riser and tension model); if none does, ``MapMismatchError``
+    listing the shipped Floquet maps and the differences from the default map (Table 1,
+    A1 = 13.5e3, k = L W_a / a_c, inextensible).
     """
     if path is not None:
         return GridMap.load(path, expected=params)
     maps_dir = Path(maps_dir) if maps_dir is not None else MAPS_DIR
-    want = params.fingerprint()
-    for spec in floquet_map_specs():
-        if spec.params.fingerprint() == want:
-            candidate = maps_dir / f"{spec.name}.nc"
-            if candidate.is_file():
-                return GridMap.load(candidate, expected=params)
-    return GridMap.load(shipped_map_path(DEFAULT_MAP, maps_dir), expected=params)
+    found = find_floquet_map_path(params, maps_dir)
+    if found is not None:
+        return GridMap.load(found, expected=params)
+    detail = ""
+    try:
+        GridMap.load(maps_dir / f"{DEFAULT_MAP}.nc", expected=params)
+    except MapMismatchError as exc:
+        detail = f"; against the default map: {exc}"
+    except (FileNotFoundError, ValueError):
+        pass
+    raise MapMismatchError(
+        f"no shipped Floquet map was computed for this riser (fingerprint {params.fingerprint()}, "
+        f"tension model {params.tension_model}); shipped: {shipped_listing(maps_dir, 'floquet')}"
+        f"{detail}. Compute one with `analysis maps` (or give its path)")
 
 
 def load_buckling_map(path=None) -> BucklingMap:
