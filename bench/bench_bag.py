@@ -112,9 +112,7 @@ def bench_recorder(repeat: int, n_msgs: int = 3000) -> None:
     results = {"discard": [], "record": []}
     with rosutil.ros_harness() as ros:
         from geometry_msgs.msg import PointStamped
-        pub_node = ros.create_node("bench_pub")
         qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
-        pub = pub_node.create_publisher(PointStamped, "bench/heave", qos)
         msg = PointStamped()
         for rnd in range(repeat):
             for mode in ("discard", "record"):
@@ -131,6 +129,10 @@ def bench_recorder(repeat: int, n_msgs: int = 3000) -> None:
                                                  lambda data, info: got.__setitem__(0, got[0] + 1), qos, raw=True)
                         count = lambda: got[0]  # noqa: E731
                     ros.executor.add_node(node)
+                    # a fresh publisher each run: no reliable writer still waiting on a gone reader
+                    pub_node = Node(f"bench_pub_{rnd}_{mode}", context=ros.context)
+                    pub = pub_node.create_publisher(PointStamped, "bench/heave", qos)
+                    ros.executor.add_node(pub_node)
                     assert ros.spin_until(lambda: pub.get_subscription_count() >= 1, 10.0)
                     ros.spin_for(0.3)
                     c0 = time.process_time()
@@ -141,9 +143,10 @@ def bench_recorder(repeat: int, n_msgs: int = 3000) -> None:
                             ros.spin_until(lambda: count() >= i - 40, 2.0)
                     ros.spin_until(lambda: count() >= n_msgs, 10.0)
                     results[mode].append((time.process_time() - c0) / max(count(), 1))
-                    ros.executor.remove_node(node)
-                    node.destroy_node()  # the recorder finishes its bag here
-                    ros.spin_until(lambda: pub.get_subscription_count() == 0, 5.0)
+                    for n in (pub_node, node):
+                        ros.executor.remove_node(n)
+                        n.destroy_node()  # the recorder finishes its bag here
+                    ros.spin_for(0.5)
     d, r = statistics.median(results["discard"]), statistics.median(results["record"])
     rate = sum(SUITE_RATES_HZ.values())
     print(f"   baseline raw subscription (discard): {1e6 * d:7.1f} us CPU/message (incl. publish)")

@@ -94,6 +94,7 @@ def axial(args) -> dict:
         "axial_mass_kg_m": p.axial_mass_kg_m,
         "k_n_m": p.k_n_m,
         "kL_over_EA": model.epsilon,
+        "compensator_spring_n_m": model.compensator_spring_n_m,
         "static_shape_value": model.static_shape_value,
         "first_resonance_rad_s": w1,
         "axial_mode_frequencies_rad_s": ExtensibleTension(p, n_modes=6).mode_frequencies_rad_s.tolist(),
@@ -201,7 +202,8 @@ def floquet_maps(args) -> dict:
         ax[1].plot(o, oe / oi, ".", color=line.get_color(), ms=3, label=f"A1 = {panel['a1']:g}")
     g_bot = [ext_model.harmonic_shape(np.array([0.9 * 2000.0]), x)[0] for x in om]
     ax[1].plot(om, 1.0 / np.array(g_bot), "k-", lw=1, label="1 / g(0.9 L, $\\Omega$)")
-    ax[1].axhline(ext_model.static_shape_value ** -1, color="k", ls=":", lw=1, label="1 + kL/EA")
+    ax[1].axhline(1.0 / ext_model.static_shape_value, color="k", ls=":", lw=1,
+                  label="1 (quasi-static: both models carry k h)")
     ax[0].set_xlabel("$\\Omega$ [rad/s]")
     ax[0].set_ylabel("lowest unstable heave amplitude [m]")
     ax[0].set_title("Floquet instability onset")

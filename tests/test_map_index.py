@@ -28,6 +28,8 @@ def test_extensible_params_find_the_extensible_maps():
     assert eq.params.tension_model == "extensible" and eq.fingerprint == EXT.fingerprint()
     assert find_equilibrium_map_path(EXT).name == f"equilibrium_A1_13500_S400_extensible_{EXT.fingerprint()}.nc"
     assert eq.metadata["segments"] == 400
+    for a1 in (6.75e3, 27.0e3):        # the other Fig. 2 panels have extensible Floquet maps too
+        assert find_floquet_map_path(EXT.replace(a1=a1)).name == f"floquet_a1_{a1:.0f}_extensible.nc"
 
 
 def test_inextensible_params_find_the_papers_maps():
@@ -109,3 +111,26 @@ def test_index_reads_headers_follows_changes_and_ignores_foreign_files(tmp_path)
 
 def test_default_maps_directories_agree():
     assert MAPS_DIR.resolve() == MAP_DIR.resolve()
+
+
+def test_the_shipped_monitor_config_selects_the_extensible_riser_and_its_maps_exist():
+    """config/monitor.yaml: the monitor predicts the field (extensible); every map it needs is
+    shipped for exactly that riser (read like nodes/_common.declare_riser: k <= 0 -> eq. 17)."""
+    import dataclasses
+    from pathlib import Path
+
+    import yaml
+
+    cfg = Path(__file__).resolve().parents[1] / "riser_monitor" / "config" / "monitor.yaml"
+    section = yaml.safe_load(cfg.read_text())["/**"]["ros__parameters"]
+    fields = {f.name for f in dataclasses.fields(RiserParams)}
+    # (PyYAML reads "2.1e11" as text; the ROS parameter parser as a double)
+    values = {k[6:]: (v if k == "riser.tension_model" else float(v))
+              for k, v in section.items() if k.startswith("riser.") and k[6:] in fields}
+    if values.get("compensator_stiffness_n_m", 0.0) <= 0.0:
+        values["compensator_stiffness_n_m"] = None
+    params = RiserParams(**values)
+    assert params.tension_model == "extensible"
+    assert params.fingerprint() == EXT.fingerprint()
+    assert load_floquet_map(params).fingerprint == params.fingerprint()
+    assert load_equilibrium_map(params).fingerprint == params.fingerprint()

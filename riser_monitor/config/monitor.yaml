@@ -22,7 +22,11 @@
     riser.critical_amplitude_m: 10.0         # a_c [m]
     riser.compensator_stiffness_n_m: 0.0     # k [N/m]; 0 -> L W_a / a_c
     riser.yield_stress_pa: 3.8e8             # sigma_y [Pa]
-    riser.tension_model: inextensible        # paper eq. (2)
+    # extensible (issue 7, docs/extensible.md): axial waves make the tension fluctuation grow
+    # toward the sea bed (1.35x at 1.65 rad/s); the monitor predicts the field, so it uses it
+    # (shipped maps: floquet_a1_13500_extensible.nc, equilibrium_A1_13500_S400_extensible_*.nc).
+    # inextensible = the paper's eq. (2), uniform k h(t); `analysis` defaults to that one.
+    riser.tension_model: extensible
     # heave input and estimator (heave_estimator, simulator)
     input_type: pointstamped                 # pointstamped | float64
     estimator.window_s: 200.0                # >= 3 periods at 0.1 rad/s (188.5 s)

@@ -62,7 +62,7 @@ from .params import RiserParams
 from .tension import AxialStateSpace, TensionModel, register_tension_model
 
 #: Default number of axial modes in the time-domain model (max tension error over the depth
-#: 7.5e-4 at 1.65 rad/s, 1.0e-3 at 2.2 rad/s, relative to the maximum, for the Table 1 riser;
+#: 7.7e-4 at 1.65 rad/s, 1.0e-3 at 2.2 rad/s, relative to the maximum, for the Table 1 riser;
 #: see tests/test_extensible.py and docs/extensible.md).
 DEFAULT_AXIAL_MODES = 4
 #: Default modal damping ratio of the axial modes [-] (numerical: lets transients decay).

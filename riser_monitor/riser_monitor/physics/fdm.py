@@ -103,6 +103,7 @@ class Discretization:
     ss_c: np.ndarray
     ss_d: np.ndarray
     ss_c_cols: np.ndarray      # (m,) int64: columns of ss_c that are not all zero
+    ss_c_sel_t: np.ndarray     # (m, S): ss_c[:, ss_c_cols].T, contiguous (the kernel's layout)
 
     @classmethod
     def build(cls, params: RiserParams, segments: int) -> "Discretization":
@@ -114,6 +115,7 @@ class Discretization:
         z = np.linspace(0.0, L, S + 1)
         zh = (np.arange(S) + 0.5) * dz
         ss = tension_model_for(params).axial_state_space(zh)
+        c_cols = np.flatnonzero(np.any(np.asarray(ss.c) != 0.0, axis=0)).astype(np.int64)
         M = params.mass_per_length_kg_m
         return cls(params=params, segments=S, z_m=z, z_half_m=zh, dz_m=dz,
                    t0_half_n=np.asarray(params.static_tension_n(zh), dtype=float),
@@ -124,7 +126,8 @@ class Discretization:
                    ss_b=np.ascontiguousarray(ss.b, dtype=float),
                    ss_c=np.ascontiguousarray(ss.c, dtype=float),
                    ss_d=np.ascontiguousarray(ss.d, dtype=float),
-                   ss_c_cols=np.flatnonzero(np.any(np.asarray(ss.c) != 0.0, axis=0)).astype(np.int64))
+                   ss_c_cols=c_cols,
+                   ss_c_sel_t=np.ascontiguousarray(np.asarray(ss.c, dtype=float)[:, c_cols].T))
 
     @property
     def n_axial_states(self) -> int:
@@ -231,7 +234,7 @@ def axial_hold_matrices(a: np.ndarray, b: np.ndarray, dt: float):
 # ---------------------------------------------------------------------------------------
 # kernels
 # ---------------------------------------------------------------------------------------
-def _verlet_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, ssc, ssd, cols, phi, g0, g1,
+def _verlet_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, csel, ssd, cols, phi, g0, g1,
                      damp_e, damp_q, damp_e2, damp_q2, peak_w, peak_curv, state, probes, rec_every,
                      rec_out, prof_every, prof_out, td_bottom_out, e_in):
     """n Strang-split Verlet steps, D(dt/2) V(dt) D(dt/2) each.
@@ -240,9 +243,10 @@ def _verlet_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, ssc, ssd, cols, p
     autonomous, so D(dt/2) D(dt/2) = D(dt)): (damp_e, damp_q) are the half-step factors,
     (damp_e2, damp_q2) the full-step ones.  w, v, acc: (S+1,) updated in place; acc must hold
     a(w) at h[0] on entry; v is the velocity at the chunk's start/end time.
-    h: (nsteps+1,) heave at the step times.  ``cols``: indices of the columns of ``ssc`` (C)
-    that are not all zero (the axial velocity states do not enter T_d); only those are summed,
-    which gives the same numbers as the full sum C x.  ``state`` = [max_slope2_since_reset, slope2_now]
+    h: (nsteps+1,) heave at the step times.  T_d = C x + D h uses only the columns of C that
+    are not all zero (the axial velocity states do not enter T_d): ``cols`` (m,) their indices,
+    ``csel`` (m, S) = C[:, cols].T, contiguous per column so that the depth loop vectorizes;
+    the sum is taken in the same order as the full C x, so the numbers are the same.  ``state`` = [max_slope2_since_reset, slope2_now]
     (raw (w_{j+1} - w_j)^2).  e_in: (S,) accumulates 0.5 (T_d(t_{n+1}) - T_d(t_n)) (w_{j+1} - w_j)^2
     per half node (work of the tension fluctuation, eq. 1 multiplied by w_t, times dz^2).
     """
@@ -253,10 +257,11 @@ def _verlet_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, ssc, ssd, cols, p
     xn = np.empty(ns)
     ncol = cols.shape[0]
     for j in range(S):
-        t = t0h[j] + ssd[j] * h[0]
-        for ci in range(ncol):
-            t += ssc[j, cols[ci]] * x[cols[ci]]
-        thp[j] = t
+        thp[j] = t0h[j] + ssd[j] * h[0]
+    for ci in range(ncol):
+        xc = x[cols[ci]]
+        for j in range(S):
+            thp[j] += csel[ci, j] * xc
     nrec = 0
     nprof = 0
     slope2max = state[0]
@@ -281,10 +286,11 @@ def _verlet_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, ssc, ssd, cols, p
             for a_ in range(ns):
                 x[a_] = xn[a_]
             for j in range(S):
-                t = t0h[j] + ssd[j] * hn
-                for ci in range(ncol):
-                    t += ssc[j, cols[ci]] * x[cols[ci]]
-                th[j] = t
+                th[j] = t0h[j] + ssd[j] * hn
+            for ci in range(ncol):
+                xc = x[cols[ci]]
+                for j in range(S):
+                    th[j] += csel[ci, j] * xc
         else:
             for j in range(S):
                 th[j] = t0h[j] + ssd[j] * hn
@@ -537,7 +543,7 @@ class RiserSimulator:
         tdb = np.zeros(nrec)
         prof = np.zeros((nprof, d.segments + 1))
         self._kernel(self._w, self._v, self._acc, self._x, h, dt, n, d.bend_coef, d.tens_coef,
-                     d.t0_half_n, d.ss_c, d.ss_d, d.ss_c_cols, phi, g0, g1, damp_e, damp_q, damp_e2, damp_q2, self._peak_w,
+                     d.t0_half_n, d.ss_c_sel_t, d.ss_d, d.ss_c_cols, phi, g0, g1, damp_e, damp_q, damp_e2, damp_q2, self._peak_w,
                      self._peak_curv, self._state, probes, int(record_every), rec,
                      int(profile_every), prof, tdb, self._e_in)
         self.time_s = t0 + duration_s

@@ -322,8 +322,12 @@ def stability_map(params: RiserParams, omega_grid, amplitude_grid, n_modes: int 
     mm = np.empty((om.size, am.size))
     t0 = time.perf_counter()
     every = max(1, om.size // 20)
+    # all G(Omega) first: the quadrature's BLAS matmul leaves OpenBLAS threads spinning for a
+    # while, which, interleaved with the numba-parallel kernel, halved its speed on 2 cores
+    # (extensible model, docs/extensible.md section 6); same matrices, same results
+    couplings = [sys_.coupling(omega) for omega in om]
     for i, omega in enumerate(om):
-        G = sys_.coupling(omega)
+        G = couplings[i]
         steps = sys_.steps_per_half_period(omega, am, G, step_phase_rad)
         best, _ = hill_max_multipliers(w2, G, eps, omega, steps)
         mm[i] = best * math.exp(-math.pi * sys_.damping_per_s / omega)
