@@ -75,13 +75,14 @@ def test_offline_analysis_goes_through_the_live_suites_verdicts(analyses, name):
     assert_same_verdicts(live, s.levels, s.data_end_s)
 
 
-@pytest.mark.parametrize("name", SAMPLE_BAGS)
+@pytest.mark.parametrize("name", [n for n in SAMPLE_BAGS if MANIFEST[n]["paper_regime"]])
 def test_offline_verdict_is_the_papers_regime(analyses, name):
-    """Final regime = the paper's area for the heave (stable, area 1, 2 or 3 of Fig. 5)."""
+    """Final regime = the paper's area for the heave (stable, area 1, 2 or 3 of Fig. 5).
+
+    The irregular-sea bag has no single paper point, so it is not among the cases.
+    """
     s = analyses[name]
     expected = MANIFEST[name]["paper_regime"]
-    if not expected:
-        pytest.skip("irregular sea: no single paper regime")
     assert s.final_regime == expected
     assert expected in s.regimes_seen
     if expected == "stable":
@@ -89,12 +90,6 @@ def test_offline_verdict_is_the_papers_regime(analyses, name):
     else:
         assert LEVEL[s.final_level] in (1, 2, 3)  # warn or worse, never ok
     assert math.isfinite(s.max_stress_pa) and s.data_start_s <= s.max_stress_s <= s.data_end_s
-
-
-def test_offline_is_faster_than_real_time(analyses):
-    """Sanity only (the benchmark measures it): every bag analyses faster than it lasted."""
-    for s in analyses.values():
-        assert s.real_time_factor > 1.0
 
 
 def test_output_bag_decodes_with_rosbags_and_matches_the_summary(analyses, tmp_path):
