@@ -162,9 +162,10 @@ if ((FORCE)) || [[ ! -f "$req_stamp" || "$(cat "$req_stamp")" != "$req_hash" ]];
   fi
   step "pip install -r ${pip_req#"$RISER_ROOT"/} into ${RISER_VENV#"$RISER_ROOT"/} (first time: ~500 MB, about a minute)"
   set +e
-  # Drop pip's notes about configured local index/find-links folders that hold no such project.
+  # Drop pip's notes about configured local index/find-links folders that hold no such project
+  # (sed, not grep -v: grep exits 1 when every line is dropped, which pipefail would make fatal).
   PIP_DISABLE_PIP_VERSION_CHECK=1 "$VPY" -m pip install --progress-bar off -r "$pip_req" "${pip_extra[@]}" 2>&1 \
-    | grep -Ev "^(WARNING: Location '.*' is ignored: it is neither a file nor a directory\.|WARNING: Url '.*' is ignored|Requirement already satisfied: )" >&2
+    | sed -E "/^(WARNING: Location '.*' is ignored: it is neither a file nor a directory\.|WARNING: Url '.*' is ignored|Requirement already satisfied: )/d" >&2
   pip_rc=${PIPESTATUS[0]}
   set -e
   ((pip_rc == 0)) || fail "pip install failed (exit code $pip_rc); see the messages above"
@@ -208,7 +209,7 @@ if ((FORCE || pip_ran)) || ! built_ok; then
     "$VPY" -c 'import sys; from colcon_core.command import main; sys.argv[0] = "colcon"; sys.exit(main())' \
       build --symlink-install --base-paths src \
       --cmake-args -DPython3_EXECUTABLE="$VPY" -DBUILD_TESTING=OFF "${GENERATOR[@]}" 2>&1
-  ) | grep -Ev "WARNING:colcon\.colcon_ros\.prefix_path\.ament:The path '[^']*' in the environment variable AMENT_PREFIX_PATH doesn't contain any 'local_setup\.\*' files\." >&2
+  ) | sed -E "/WARNING:colcon\.colcon_ros\.prefix_path\.ament:The path '[^']*' in the environment variable AMENT_PREFIX_PATH doesn't contain any 'local_setup\.\*' files\./d" >&2
   colcon_rc=${PIPESTATUS[0]}
   set -e
   ((colcon_rc == 0)) || fail "colcon build failed (exit code $colcon_rc); details above and in ${RISER_WS#"$RISER_ROOT"/}/log/latest_build"

@@ -178,3 +178,24 @@ def ros_harness() -> Iterator[RosHarness]:
         harness.close()
         with contextlib.suppress(Exception):
             rclpy.shutdown(context=context)
+
+
+def require_ros(*modules: str):
+    """Import ROS modules for a ROS test module; skip it when ROS is absent, unless required.
+
+    ``./riser test`` exports ``RISER_REQUIRE_ROS=1``: there a missing rclpy or riser_msgs is a
+    broken environment and must fail the run, not skip half of it.  Returns the last module.
+    """
+    import importlib
+
+    import pytest
+
+    module = None
+    for name in modules:
+        try:
+            module = importlib.import_module(name)
+        except ImportError as exc:
+            if os.environ.get("RISER_REQUIRE_ROS") == "1":
+                raise ImportError(f"{name} is required by ./riser test but cannot be imported: {exc}") from exc
+            pytest.skip(f"{name} not importable (ROS not sourced): {exc}", allow_module_level=True)
+    return module

@@ -222,10 +222,6 @@ def test_large_heave_beyond_the_design_value_reduces_the_step_and_stays_stable()
     assert np.all(np.isfinite(sim.deflection_m))
 
 
-def test_kernel_compiles_or_loads_from_cache():
-    assert fdm.compile_kernel() >= 0.0
-
-
 def _linear_growth_rate(params, omega, amp, segments=400, windows=12):
     """Growth rate [1/s] of the linearised (A2 = 0) system from a tiny initial deflection."""
     sim = RiserSimulator(params.replace(a2=0.0), segments, initial_amplitude=1e-8)

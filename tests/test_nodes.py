@@ -11,8 +11,9 @@ import math
 import numpy as np
 import pytest
 
-pytest.importorskip("rclpy")
-pytest.importorskip("riser_msgs")
+from rosutil import require_ros  # noqa: E402
+
+require_ros("rclpy", "riser_msgs")
 
 from geometry_msgs.msg import PointStamped  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
@@ -268,6 +269,7 @@ def test_synthetic_heave_follows_sim_time(ros):
     got = ros.collect(probe, PointStamped, "platform/heave", qos=node.pub.qos_profile)
     clock = probe.create_publisher(Clock, "/clock", 10)
     assert ros.wait_for_subscribers(clock, 1, timeout_s=10.0)
+    assert ros.wait_for_subscribers(node.pub, 1, timeout_s=10.0)  # the first sample must not be lost
     t = 1000.0
     deadline_hits = 0
     while len(got) < 5 and deadline_hits < 200:

@@ -24,10 +24,12 @@ def add_parser(subparsers):
 
 
 def run(parser, args) -> int:
-    from riser_monitor.physics import floquet
+    from riser_monitor.physics import buckling, floquet
 
-    if args.omega <= 0:
-        parser.error(f"--omega must be > 0, got {args.omega}")
+    if not 0.01 <= args.omega <= 50.0:
+        # the integration costs steps in proportion to 1/Omega; below 0.01 rad/s it would run for
+        # minutes and the heave is quasi-static anyway (see `analysis buckling`)
+        parser.error(f"--omega must lie in [0.01, 50] rad/s, got {args.omega}")
     if args.amplitude < 0:
         parser.error(f"--amplitude must be >= 0, got {args.amplitude}")
     params = common.params_from_args(parser, args, a1=args.a1, tension_model=args.tension_model)
@@ -35,6 +37,8 @@ def run(parser, args) -> int:
     res = floquet.max_multiplier(params, args.omega, args.amplitude, n_modes=args.modes,
                                  method=args.method)
     order = np.argsort(-np.abs(res.multipliers))
+    a_crit = buckling.critical_set_down_m(params)
+    beyond = bool(args.amplitude >= a_crit)
     result = {
         "max_multiplier": res.max_multiplier,
         "stable": res.stable,
@@ -48,10 +52,19 @@ def run(parser, args) -> int:
         "multipliers_abs": np.abs(res.multipliers[order]),
         "method": res.method,
         "stability_tolerance": floquet.STABILITY_TOLERANCE,
+        "critical_set_down_m": a_crit,
+        # beyond the static critical set-down the riser buckles locally at every trough; N modes
+        # cannot resolve that short-waved bottom segment, so the modal verdict is then only a
+        # lower bound on the instability (docs/physics-stability.md)
+        "beyond_critical_set_down": beyond,
+        "modal_verdict_reliable": not beyond,
         "fingerprint": params.fingerprint(),
     }
     text = (f"max |mu| = {res.max_multiplier:.9f} -> {'stable' if res.stable else 'UNSTABLE'} "
             f"(N = {res.n_modes}, {res.tension_model}, Omega = {res.omega_rad_s} rad/s, "
             f"a = {res.amplitude_m} m)")
+    if beyond:
+        text += (f"\nwarning: a >= critical set-down {a_crit:.3f} m: local buckling at every trough; "
+                 f"the {res.n_modes}-mode verdict is only a lower bound on the instability")
     common.emit(result, args.json, text)
     return 0

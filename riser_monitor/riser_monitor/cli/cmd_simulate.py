@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from riser_monitor.cli import common
+from riser_monitor.cli._stability_common import checked_tension_model
 
 
 def add_parser(subparsers):
@@ -64,11 +65,21 @@ def run(parser, args) -> int:
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
         parser.error(f"--duration must be > 0, got {args.duration}")
     params = common.params_from_args(parser, args, a1=args.a1, tension_model=args.tension_model)
+    checked_tension_model(parser, params)
+    try:
+        return _run(parser, args, params)
+    except FloatingPointError as exc:
+        parser.error(f"the simulation diverged ({exc}); the heave is far outside the model's range")
+    return 2
+
+
+def _run(parser, args, params) -> int:
     if args.heave_file is None:
         if args.omega is None or args.amplitude is None:
             parser.error("give --omega and --amplitude, or --heave-file")
-        if not (math.isfinite(args.omega) and args.omega > 0):
-            parser.error(f"--omega must be > 0, got {args.omega}")
+        if not (math.isfinite(args.omega) and 0 < args.omega <= 50.0):
+            # above ~50 rad/s the fixed step no longer resolves the heave period
+            parser.error(f"--omega must lie in (0, 50] rad/s, got {args.omega}")
         if not (math.isfinite(args.amplitude) and args.amplitude >= 0):
             parser.error(f"--amplitude must be >= 0, got {args.amplitude}")
         from riser_monitor.physics.equilibrium import DEFAULT_MAX_DURATION_S, dynamic_equilibrium, window_length_s
@@ -112,13 +123,14 @@ def run(parser, args) -> int:
         sim.advance(spin, heave)
     sim.reset_peaks()
     rec = sim.advance_recorded(total - spin, heave, (0.5 * L, 0.9 * L), rec_every, 0)
-    # equivalent harmonic for the buckling check: spectral-peak frequency, amplitude from the
-    # largest set-down (most unfavourable instant of the record)
+    # equivalent harmonic for the buckling check: spectral-peak frequency, amplitude = the
+    # largest set-down of the record as it drives the simulator (raw h, mean included: a record
+    # sitting 2 m low sets the riser down by 2 m more)
     hs = h[t >= spin]
     ts = t[t >= spin]
     tu = np.linspace(ts[0], ts[-1], max(16, ts.size))
     om_h = dominant_frequency(tu, np.interp(tu, t, h))
-    a_eq = float(max(abs(np.min(hs - np.mean(hs))), abs(np.max(hs - np.mean(hs)))))
+    a_eq = float(max(0.0, -np.min(hs)))
     bc = buckling_check(params, om_h if math.isfinite(om_h) else 1.0, a_eq, args.segments)
     peak = sim.peak_deflection_m
     wz = sim.tension_work_profile_j_m

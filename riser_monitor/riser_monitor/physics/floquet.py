@@ -202,13 +202,19 @@ def _half_period_multipliers(w2, G, eps, omega, n_steps, rk_abar, rk_b, rk_bbar,
         C = np.ascontiguousarray(V[:, :n])
         D = np.ascontiguousarray(V[:, n:])
         X = A @ D.T + B @ C.T
+        if not np.all(np.isfinite(X)):
+            # overflow (absurd forcing): unbounded growth, never "stable"
+            out[j] = np.inf
+            continue
         lam = np.linalg.eigvals(X.astype(np.complex128))
         best = 0.0
         for i in range(n):
             root = np.sqrt(lam[i] * lam[i] - 1.0)
-            best = max(best, abs(lam[i] + root), abs(lam[i] - root))
+            v = max(abs(lam[i] + root), abs(lam[i] - root))
+            if not v <= best:  # also takes a NaN, which then reads as unstable below
+                best = v
             lams[j, i] = lam[i]
-        out[j] = best
+        out[j] = best if np.isfinite(best) else np.inf
     return out, lams
 
 

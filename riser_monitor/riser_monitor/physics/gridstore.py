@@ -165,6 +165,8 @@ class GridMap:
         A point outside the grid is clamped to the nearest edge and flagged
         ``outside_map=True``.
         """
+        if not (np.isfinite(omega_rad_s) and np.isfinite(amplitude_m)):
+            raise ValueError(f"map lookup needs finite Omega and a, got ({omega_rad_s}, {amplitude_m})")
         om, am = self.omega_rad_s, self.amplitude_m
         outside = not (om[0] <= omega_rad_s <= om[-1] and am[0] <= amplitude_m <= am[-1])
         x = float(np.clip(omega_rad_s, om[0], om[-1]))
