@@ -58,7 +58,7 @@ def test_extensible_tension_model_is_selectable(capsys):
 
 @pytest.mark.parametrize("argv, message", [
     (["--omega", "1.6"], "--omega and --amplitude"),
-    (["--omega", "-1", "--amplitude", "3"], "--omega must be > 0"),
+    (["--omega", "-1", "--amplitude", "3"], "--omega must lie in (0, 50] rad/s"),
     (["--omega", "1", "--amplitude", "3", "--param", "A1=abc"], "needs a number"),
     (["--heave-file", "/nonexistent.csv"], "no such file"),
 ])
