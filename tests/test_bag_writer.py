@@ -352,3 +352,14 @@ def test_bag_layer_imports_no_rclpy():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=60)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip().splitlines()[-1] == "False"
+
+
+def test_an_existing_recording_is_never_overwritten(tmp_path, definitions):
+    path = tmp_path / "kept.mcap"
+    path.write_bytes(b"earlier recording")
+    with pytest.raises(FileExistsError, match="not overwriting"):
+        BagWriter(path, definitions=definitions).add_topic("/platform/heave", "geometry_msgs/msg/PointStamped")
+    assert path.read_bytes() == b"earlier recording"
+    with BagWriter(path, definitions=definitions, overwrite=True) as w:  # derived outputs may be replaced
+        w.add_topic("/platform/heave", "geometry_msgs/msg/PointStamped")
+    assert path.read_bytes()[:8] != b"earlier "

@@ -291,7 +291,7 @@ def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topi
     if output is not None:
         encoder = make_encoder(definitions)
         writer = BagWriter(output, writer_options or WriterOptions(flush_period_s=0),
-                           definitions=definitions)
+                           definitions=definitions, overwrite=True)  # derived data: re-runs replace it
         for t, ty in OUTPUT_TOPICS.values():
             writer.add_topic(t, ty, definition=definitions.full_text(ty))
 

@@ -136,8 +136,11 @@ class BagWriter:
 
     def __init__(self, path: str | os.PathLike, options: WriterOptions | None = None, *,
                  definitions: DefinitionSource | None = None,
-                 clock: Callable[[], float] = time.monotonic):
+                 clock: Callable[[], float] = time.monotonic, overwrite: bool = False):
+        """``overwrite``: replace an existing single ``.mcap`` file (derived outputs only); by
+        default an existing file is refused (FileExistsError), so no recording is ever lost."""
         self.options = options or WriterOptions()
+        self.overwrite = bool(overwrite)
         self.definitions = definitions or DefinitionSource()
         self._clock = clock
         path = Path(path)
@@ -264,7 +267,10 @@ class BagWriter:
 
     def _open_next_file(self) -> None:
         path = self._next_path()
-        stream = open(path, "xb" if not self.single_file else "wb")
+        if self.single_file and not self.overwrite and path.is_file():
+            # a regular file holds a recording: refuse (a device such as /dev/full is no recording)
+            raise FileExistsError(f"bag file {str(path)!r} already exists; not overwriting it")
+        stream = open(path, "wb" if self.single_file else "xb")
         try:
             writer = Writer(stream, chunk_size=1 << 40,  # chunk closing is ours (flush())
                             compression=_COMPRESSION[self.options.compression])

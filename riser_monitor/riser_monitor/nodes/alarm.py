@@ -30,12 +30,12 @@ class AlarmNode(Node):
         period = c.declare(self, "diagnostics_period_s", 1.0,
                            "period of /diagnostics and of the staleness check [s]",
                            read_only=True, float_range=(0.01, 3600.0))
-        self.frame_id = c.declare(self, "frame_id", "riser", "frame_id of the alarms")
+        self.frame_id = c.declare(self, "frame_id", "riser", "frame_id of the alarms", read_only=True)
         ns = self.get_namespace().rstrip("/")
         self.diag_name = c.declare(self, "diagnostic_name", f"{ns}/riser_monitor".lstrip("/"),
-                                   "DiagnosticStatus name")
+                                   "DiagnosticStatus name", read_only=True)
         self.hardware_id = c.declare(self, "hardware_id", ns.strip("/") or "riser",
-                                     "DiagnosticStatus hardware_id")
+                                     "DiagnosticStatus hardware_id", read_only=True)
         self.logic = AlarmLogic(self.policy, self.params.yield_stress_pa)
         self.latest = None
         self._data_stamp = math.nan       # newest data time seen

@@ -32,7 +32,7 @@ class HeaveEstimatorNode(Node):
         self.input_type = c.declare(self, "input_type", "pointstamped",
                                     "heave message type on platform/heave",
                                     read_only=True, choices=c.INPUT_TYPES)
-        self.frame_id = c.declare(self, "frame_id", "platform", "frame_id of the published estimates")
+        self.frame_id = c.declare(self, "frame_id", "platform", "frame_id of the published estimates", read_only=True)
         depth = c.declare(self, "heave_qos_depth", 50, "history depth of the heave subscription",
                           read_only=True, int_range=(1, 10000))
         self.stage = EstimatorStage(self.config, self.period_s)

@@ -44,7 +44,7 @@ class MonitorNode(Node):
                                        read_only=True, choices=("single", "multi"))
         self.status_period_s = c.declare(self, "status_period_s", 10.0,
                                          "status line at least this often [s]",
-                                         float_range=(0.1, 3600.0))
+                                         float_range=(0.1, 3600.0), read_only=True)
         self.alarm = None
         self.state = None
         self.last_line = ""

@@ -157,6 +157,10 @@ class RecorderNode(Node):
 
     def _open_writer(self) -> None:
         path = self._bag_path()
+        while Path(path).suffix == ".mcap" and Path(path).is_file():  # never overwrite a recording
+            self.get_logger().warning(f"{path} exists and is kept; recording to the next free name")
+            self._attempt += 1
+            path = self._bag_path()
         try:
             self.writer = BagWriter(path, self.options, definitions=self.definitions)
             for topic, rec in list(self._subs.items()):

@@ -72,10 +72,10 @@ class SimulatorNode(Node):
                          read_only=True, float_range=(0.01, 1000.0))
         eq_path = c.declare(self, "equilibrium_map_path", "", "equilibrium map for the look-ahead",
                             read_only=True)
-        self.markers = c.declare(self, "markers", True, "publish riser/markers for RViz/Foxglove")
+        self.markers = c.declare(self, "markers", True, "publish riser/markers for RViz/Foxglove", read_only=True)
         self.marker_scale = c.declare(self, "marker_deflection_scale", 20.0,
-                                      "exaggeration of the deflection in the markers [-]")
-        self.frame_id = c.declare(self, "frame_id", "riser", "frame_id of states and markers")
+                                      "exaggeration of the deflection in the markers [-]", read_only=True)
+        self.frame_id = c.declare(self, "frame_id", "riser", "frame_id of states and markers", read_only=True)
         input_type = c.declare(self, "input_type", "pointstamped", "heave message type",
                                read_only=True, choices=c.INPUT_TYPES)
         eq_grid = None

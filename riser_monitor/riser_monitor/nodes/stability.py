@@ -40,7 +40,7 @@ class StabilityNode(Node):
         thr = c.declare(self, "min_harmonic_fraction", 0.5,
                         "auto: harmonic fit when it explains this share of the variance [-]",
                         read_only=True, float_range=(0.0, 1.0))
-        self.frame_id = c.declare(self, "frame_id", "riser", "frame_id of the assessments")
+        self.frame_id = c.declare(self, "frame_id", "riser", "frame_id of the assessments", read_only=True)
         log = self.get_logger()
         try:
             grid, name = load_floquet(self.params, floquet_path)

@@ -55,7 +55,7 @@ class SyntheticHeaveNode(Node):
                          float_range=(0.01, 1000.0))
         self.output_type = c.declare(self, "output_type", "pointstamped", "message type",
                                      read_only=True, choices=c.INPUT_TYPES)
-        self.frame_id = c.declare(self, "frame_id", "platform", "frame_id of the heave")
+        self.frame_id = c.declare(self, "frame_id", "platform", "frame_id of the heave", read_only=True)
         if kind in ("harmonic", "harmonic_noise"):
             self.source = make_source(kind, amplitude_m=a, frequency_rad_s=om, phase_rad=phase,
                                       noise_std_m=noise, seed=seed)
