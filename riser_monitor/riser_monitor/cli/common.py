@@ -8,7 +8,7 @@ import sys
 
 import numpy as np
 
-from riser_monitor.physics.params import RiserParams, params_with_overrides
+from riser_monitor.physics.params import ALIASES, RiserParams, params_with_overrides
 
 
 def add_common_arguments(parser: argparse.ArgumentParser) -> None:
@@ -31,7 +31,13 @@ def params_from_args(parser: argparse.ArgumentParser, args: argparse.Namespace,
             parser.error(f"--param needs NAME=VALUE, got {item!r}")
         name, value = item.split("=", 1)
         overrides[name.strip()] = value.strip()
-    overrides.update({k: v for k, v in extra.items() if v is not None})
+    given = {ALIASES.get(name, name) for name in overrides}
+    for key, value in extra.items():
+        if value is None:
+            continue
+        if key in given:
+            parser.error(f"{key} is given both by its own option and by --param; give it once")
+        overrides[key] = value
     try:
         return params_with_overrides(RiserParams(), overrides)
     except ValueError as exc:
