@@ -205,10 +205,13 @@ def with_default_params(argv: list) -> list:
     return argv[:1] + ["--ros-args", "--params-file", path, "--"] + argv[1:]
 
 
-def run_nodes(factory, args=None, *, multithreaded: bool = False) -> int:
+def run_nodes(factory, args=None, *, multithreaded=False, on_start=None,
+              refusal: str = "start-up refused") -> int:
     """main() body: init, build nodes with ``factory()``, spin, clean Ctrl-C, shut down.
 
-    A start-up error (bad parameter, mismatched map) is logged and returns exit code 1.
+    ``multithreaded``: a bool, or a callable taking the built nodes (the executor kind may be
+    one of their parameters); ``on_start(nodes, multithreaded)`` runs just before spinning.
+    A start-up error (bad parameter, mismatched map) is logged as ``refusal`` and returns 1.
     """
     import rclpy
     from rclpy.executors import (ExternalShutdownException, MultiThreadedExecutor,
@@ -216,16 +219,18 @@ def run_nodes(factory, args=None, *, multithreaded: bool = False) -> int:
 
     rclpy.init(args=with_default_params(sys.argv if args is None else args))
     nodes = []
-    code = 0
     try:
         try:
             nodes = list(factory())
         except Exception as exc:
-            rclpy.logging.get_logger("riser_monitor").fatal(f"start-up refused: {exc}")
+            rclpy.logging.get_logger("riser_monitor").fatal(f"{refusal}: {exc}")
             return 1
-        executor = MultiThreadedExecutor() if multithreaded else SingleThreadedExecutor()
+        multi = bool(multithreaded(nodes) if callable(multithreaded) else multithreaded)
+        executor = MultiThreadedExecutor() if multi else SingleThreadedExecutor()
         for n in nodes:
             executor.add_node(n)
+        if on_start is not None:
+            on_start(nodes, multi)
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
@@ -233,7 +238,7 @@ def run_nodes(factory, args=None, *, multithreaded: bool = False) -> int:
         for n in reversed(nodes):
             n.destroy_node()
         rclpy.try_shutdown()
-    return code
+    return 0
 
 
 def finite_or_nan(x) -> float:

@@ -141,34 +141,15 @@ def build_suite(*, synthetic: bool | None = None, record: bool | None = None,
     return nodes
 
 
-def main(args=None) -> int:
-    import rclpy
-    from rclpy.executors import (ExternalShutdownException, MultiThreadedExecutor,
-                                 SingleThreadedExecutor)
+def _announce(nodes, multi: bool) -> None:
+    nodes[0].get_logger().info(
+        f"monitor: {len(nodes)} nodes in one {'multi' if multi else 'single'}-threaded "
+        f"executor, namespace {nodes[0].get_namespace()}")
 
-    rclpy.init(args=c.with_default_params(sys.argv if args is None else args))
-    nodes = []
-    try:
-        try:
-            nodes = build_suite()
-        except Exception as exc:
-            rclpy.logging.get_logger("riser_monitor").fatal(f"monitor refused to start: {exc}")
-            return 1
-        multi = nodes[0].executor_kind == "multi"
-        executor = MultiThreadedExecutor() if multi else SingleThreadedExecutor()
-        for n in nodes:
-            executor.add_node(n)
-        nodes[0].get_logger().info(
-            f"monitor: {len(nodes)} nodes in one {'multi' if multi else 'single'}-threaded "
-            f"executor, namespace {nodes[0].get_namespace()}")
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        for n in reversed(nodes):
-            n.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+
+def main(args=None) -> int:
+    return c.run_nodes(build_suite, args, multithreaded=lambda nodes: nodes[0].executor_kind == "multi",
+                       on_start=_announce, refusal="monitor refused to start")
 
 
 if __name__ == "__main__":
