@@ -5,7 +5,7 @@ For each scenario one process-private ROS graph (loopback, private domain id) ru
 
     clock driver -> /clock (sim time, advanced in lock-step)
     synthetic heave (riser_monitor.nodes.synthetic_heave, or a real rclpy publisher of the
-                     same physics/seastate.py source when that node is absent)
+                     same monitor/seastate.py source when that node is absent)
     heave_estimator, stability, simulator, alarm   (the monitor's nodes, use_sim_time)
     record          (riser_monitor.nodes.record, log time = sim time)
 
@@ -116,7 +116,7 @@ def _suite_nodes(context, heave_only: bool, scenario: Scenario, rate_hz: float):
         notes.append("synthetic_heave node")
     except ImportError:
         nodes.append(_make_heave_publisher(context, scenario.source, rate_hz))
-        notes.append("heave from physics/seastate.py through bags/generate.py's publisher "
+        notes.append("heave from monitor/seastate.py through bags/generate.py's publisher "
                      "(riser_monitor.nodes.synthetic_heave not available)")
     if not heave_only:
         from riser_monitor.nodes.alarm import AlarmNode

@@ -34,8 +34,8 @@ SUITE_RATES_HZ = {"platform/heave": 10.0, "heave/estimate": 1.0, "riser/stabilit
 def bench_offline(bags: list[str], repeat: int) -> None:
     from riser_monitor.bag.offline import analyze_bag, find_heave_topic, stamp_seconds
     from riser_monitor.bag.reader import BagReader
-    from riser_monitor.pipeline import MonitorConfig, MonitorPipeline
-    from riser_monitor.physics.params import RiserParams
+    from riser_monitor.monitor.chain import MonitorConfig, MonitorPipeline
+    from riser_monitor.physics.model.params import RiserParams
 
     print("1. offline analysis (x real time; baseline = bare MonitorPipeline on decoded samples)")
     print(f"   {'bag':28s} {'data s':>7s} {'offline x':>10s} {'bare x':>9s} {'offline/bare':>12s}")

@@ -6,9 +6,9 @@ model measured in the same process (medians of repeated runs; the machine is sha
 Parts
 -----
 * axial model alone: building the model, g(z, Omega) at 400 depths, the state space at 400 half nodes;
-* nonlinear simulator (physics/fdm.py RiserSimulator, S = 400): seconds of riser time per
+* nonlinear simulator (physics/nonlinear/fdm.py RiserSimulator, S = 400): seconds of riser time per
   wall second, both models, harmonic heave a = 3 m, Omega = 1.6 rad/s;
-* Floquet map (physics/floquet.py): one A1 = 13.5e3 panel (211 x 101), N = 10 and 16, both models.
+* Floquet map (physics/linear/floquet.py): one A1 = 13.5e3 panel (211 x 101), N = 10 and 16, both models.
 Progress on stderr, a JSON summary on stdout.
 """
 from __future__ import annotations
@@ -21,8 +21,8 @@ import time
 
 import numpy as np
 
-from riser_monitor.physics.params import RiserParams
-from riser_monitor.physics.tension import tension_model_for
+from riser_monitor.physics.model.params import RiserParams
+from riser_monitor.physics.model.tension import tension_model_for
 
 MODELS = ("inextensible", "extensible")
 
@@ -56,7 +56,7 @@ def bench_axial(repeats: int) -> dict:
 
 
 def bench_fdm(repeats: int, sim_seconds: float) -> dict:
-    from riser_monitor.physics.fdm import RiserSimulator, compile_kernel
+    from riser_monitor.physics.nonlinear.fdm import RiserSimulator, compile_kernel
     progress(f"fdm: numba compile {compile_kernel():.2f} s")
     a, om = 3.0, 1.6
     heave = lambda t: a * np.sin(om * np.asarray(t))  # noqa: E731
@@ -79,7 +79,7 @@ def bench_fdm(repeats: int, sim_seconds: float) -> dict:
 
 
 def bench_floquet(repeats: int, n_omega: int, n_amp: int, n_modes: int) -> dict:
-    from riser_monitor.physics import floquet
+    from riser_monitor.physics.linear import floquet
     omega = np.linspace(0.1, 2.2, n_omega)
     amp = np.linspace(0.0, 5.0, n_amp)
     res = {"grid": [n_omega, n_amp], "n_modes": n_modes}

@@ -22,7 +22,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "riser_monitor"))
 
 from riser_monitor.physics import fdm  # noqa: E402
-from riser_monitor.physics.params import RiserParams  # noqa: E402
+from riser_monitor.physics.model.params import RiserParams  # noqa: E402
 
 
 def main(argv=None) -> int:
@@ -70,7 +70,7 @@ def main(argv=None) -> int:
     print(f"ratio ours / baseline at S=400: {results[400] / base_x:.0f}x")
 
     if not args.no_panel:
-        from riser_monitor.physics.equilibrium_maps import (PAPER_AMPLITUDE_GRID, PAPER_OMEGA_GRID, _point)
+        from riser_monitor.maps.equilibrium_maps import (PAPER_AMPLITUDE_GRID, PAPER_OMEGA_GRID, _point)
         import multiprocessing as mp
         jobs = [(i, j, p, PAPER_OMEGA_GRID[i], PAPER_AMPLITUDE_GRID[j], 400, 3000.0)
                 for i in range(22) for j in range(21)]

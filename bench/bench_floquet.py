@@ -34,8 +34,8 @@ def main(argv=None) -> int:
 
     import numpy as np
 
-    from riser_monitor.physics import floquet
-    from riser_monitor.physics.params import RiserParams
+    from riser_monitor.physics.linear import floquet
+    from riser_monitor.physics.model.params import RiserParams
 
     t0 = time.perf_counter()
     compile_s = floquet.warm_up()

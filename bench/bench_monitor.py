@@ -64,14 +64,14 @@ def _children_cpu_s(pid: int) -> float:
 
 
 def floquet_map_path(tmp: Path) -> str:
-    from riser_monitor.physics.params import RiserParams
+    from riser_monitor.physics.model.params import RiserParams
     try:
-        from riser_monitor.physics.stability_maps import load_floquet_map
+        from riser_monitor.maps.stability_maps import load_floquet_map
         load_floquet_map(RiserParams())
         return ""
     except (FileNotFoundError, ValueError):
         import numpy as np
-        from riser_monitor.physics.floquet import stability_map
+        from riser_monitor.physics.linear.floquet import stability_map
         _progress("no shipped Floquet map: computing a 43 x 51 one for the bench")
         g = stability_map(RiserParams(), np.linspace(0.1, 2.2, 43), np.linspace(0, 5, 51),
                           progress=False)
@@ -172,9 +172,9 @@ def bench_live(duration_s: float, executor: str, map_path: str) -> dict:
 
 def bench_simulator(sim_s: float) -> None:
     import numpy as np
-    from riser_monitor.physics.fdm import RiserSimulator, compile_kernel
-    from riser_monitor.physics.params import RiserParams
-    from riser_monitor.physics.seastate import HarmonicHeave
+    from riser_monitor.physics.nonlinear.fdm import RiserSimulator, compile_kernel
+    from riser_monitor.physics.model.params import RiserParams
+    from riser_monitor.monitor.seastate import HarmonicHeave
 
     try:
         os.sched_setaffinity(0, {0})
@@ -212,9 +212,9 @@ def bench_simulator(sim_s: float) -> None:
 
 def bench_pipeline(data_s: float, map_path: str) -> None:
     import numpy as np
-    from riser_monitor.physics.params import RiserParams
-    from riser_monitor.physics.seastate import build_up_scenario
-    from riser_monitor.pipeline import MonitorConfig, MonitorPipeline
+    from riser_monitor.physics.model.params import RiserParams
+    from riser_monitor.monitor.seastate import build_up_scenario
+    from riser_monitor.monitor.chain import MonitorConfig, MonitorPipeline
 
     src = build_up_scenario(hold_s=data_s / 5, ramp_s=data_s / 5, noise_std_m=0.05)
     t = np.arange(0.0, data_s, 0.1)

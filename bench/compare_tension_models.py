@@ -4,8 +4,8 @@
     PYTHONPATH=riser_monitor .venv/bin/python bench/compare_tension_models.py floquet --a1 6750 13500 27000 [--modes 16]
     PYTHONPATH=riser_monitor .venv/bin/python bench/compare_tension_models.py equilibrium [--n-omega 22 --n-amp 21 --segments 400]
 
-floquet: Fig. 2 style charts (physics/floquet.py stability_map, 211 x 101) -> extensible_floquet.png,
-extensible_onset.png; equilibrium: Figs. 4, 5, 12 style (physics/equilibrium_maps.py) -> extensible_equilibrium.png.
+floquet: Fig. 2 style charts (physics/linear/floquet.py stability_map, 211 x 101) -> extensible_floquet.png,
+extensible_onset.png; equilibrium: Figs. 4, 5, 12 style (maps/equilibrium_maps.py) -> extensible_equilibrium.png.
 
 Writes docs/img/extensible_*.png and prints a JSON summary on stdout (progress on stderr).
 """
@@ -23,9 +23,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from riser_monitor.physics.extensible import ExtensibleTension  # noqa: E402
-from riser_monitor.physics.params import RiserParams  # noqa: E402
-from riser_monitor.physics.tension import tension_model_for  # noqa: E402
+from riser_monitor.physics.model.extensible import ExtensibleTension  # noqa: E402
+from riser_monitor.physics.model.params import RiserParams  # noqa: E402
+from riser_monitor.physics.model.tension import tension_model_for  # noqa: E402
 
 IMG = Path(__file__).resolve().parents[1] / "docs" / "img"
 MODELS = ("inextensible", "extensible")
@@ -106,8 +106,8 @@ def axial(args) -> dict:
 
 # ---- Floquet: Fig. 2 style ---------------------------------------------------------------------
 def floquet_maps(args) -> dict:
-    from riser_monitor.physics import floquet
-    from riser_monitor.physics.buckling import critical_set_down_m
+    from riser_monitor.physics.linear import floquet
+    from riser_monitor.physics.linear.buckling import critical_set_down_m
     om = np.linspace(0.1, 2.2, args.n_omega)
     am = np.linspace(0.0, 5.0, args.n_amp)
     a1s = [float(v) for v in args.a1]
@@ -220,11 +220,11 @@ def floquet_maps(args) -> dict:
     return summary
 
 
-# ---- dynamic-equilibrium maps (physics/equilibrium_maps.py): Figs. 4, 5, 12 style ---------------
+# ---- dynamic-equilibrium maps (maps/equilibrium_maps.py): Figs. 4, 5, 12 style ---------------
 def equilibrium(args) -> dict:
-    from riser_monitor.physics.equilibrium_maps import equilibrium_map
-    from riser_monitor.physics.gridstore import GridMap
-    from riser_monitor.physics.regime import Regime
+    from riser_monitor.maps.equilibrium_maps import equilibrium_map
+    from riser_monitor.maps.store import GridMap
+    from riser_monitor.physics.model.regime import Regime
     om = np.round(np.linspace(0.1, 2.2, args.n_omega), 10)
     am = np.round(np.linspace(0.0, 5.0, args.n_amp), 10)
     out_dir = Path(args.out_dir)
@@ -300,7 +300,7 @@ def equilibrium(args) -> dict:
     for a_ in ax.ravel():
         a_.set_xlabel("$\\Omega$ [rad/s]")
         a_.set_ylabel("a [m]")
-    fig.suptitle(f"Dynamic equilibrium (physics/equilibrium_maps.py), A1 = {args.a1:g}, S = {args.segments}, "
+    fig.suptitle(f"Dynamic equilibrium (maps/equilibrium_maps.py), A1 = {args.a1:g}, S = {args.segments}, "
                  f"grid {om.size} x {am.size}")
     fig.tight_layout()
     out = IMG / "extensible_equilibrium.png"
@@ -342,7 +342,7 @@ def main(argv=None) -> int:
     fq.add_argument("--a1", type=float, nargs="+", default=[13.5e3])
     fq.add_argument("--modes", type=int, default=16, help="Galerkin modes (paper: 10; floquet.py default: 16)")
     fq.add_argument("--out-dir", default="/tmp/riser_extensible_maps", help="where the multiplier arrays go")
-    e = sub.add_parser("equilibrium", help="Figs. 4/5/12 style from physics/equilibrium_maps.py, both models")
+    e = sub.add_parser("equilibrium", help="Figs. 4/5/12 style from maps/equilibrium_maps.py, both models")
     e.add_argument("--n-omega", type=int, default=22)
     e.add_argument("--n-amp", type=int, default=21)
     e.add_argument("--a1", type=float, default=13.5e3)

@@ -17,12 +17,12 @@ from pathlib import Path
 
 import numpy as np
 
-from riser_monitor.physics import floquet
-from riser_monitor.physics.buckling import critical_set_down_m
-from riser_monitor.physics.equilibrium_maps import (MAP_DIR, PAPER_AMPLITUDE_GRID, PAPER_OMEGA_GRID,
+from riser_monitor.physics.linear import floquet
+from riser_monitor.physics.linear.buckling import critical_set_down_m
+from riser_monitor.maps.equilibrium_maps import (MAP_DIR, PAPER_AMPLITUDE_GRID, PAPER_OMEGA_GRID,
                                                     equilibrium_map)
-from riser_monitor.physics.params import RiserParams
-from riser_monitor.physics.stability_maps import (AMPLITUDE_RANGE_M, N_AMPLITUDE, N_OMEGA,
+from riser_monitor.physics.model.params import RiserParams
+from riser_monitor.maps.stability_maps import (AMPLITUDE_RANGE_M, N_AMPLITUDE, N_OMEGA,
                                                   OMEGA_RANGE_RAD_S)
 
 PARAMS = RiserParams(a1=13.5e3, tension_model="extensible")

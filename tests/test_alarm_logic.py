@@ -1,4 +1,4 @@
-"""Alarm policy and hysteresis (physics/alarm_logic.py) and the stability assessment rules."""
+"""Alarm policy and hysteresis (monitor/alarm_logic.py) and the stability assessment rules."""
 from __future__ import annotations
 
 import math
@@ -6,13 +6,13 @@ import math
 import numpy as np
 import pytest
 
-from riser_monitor.physics.alarm_logic import AlarmLogic, AlarmPolicy, judge
-from riser_monitor.physics.assessment import (RiserStateSummary, StabilityResult,
+from riser_monitor.monitor.alarm_logic import AlarmLogic, AlarmPolicy, judge
+from riser_monitor.monitor.assessment import (RiserStateSummary, StabilityResult,
                                               amplitude_margin_m, regime_from_floquet)
-from riser_monitor.physics.gridstore import GridMap
-from riser_monitor.physics.heave import HeaveEstimate, invalid_estimate
-from riser_monitor.physics.params import RiserParams
-from riser_monitor.physics.regime import AlarmLevel, Regime
+from riser_monitor.maps.store import GridMap
+from riser_monitor.monitor.heave import HeaveEstimate, invalid_estimate
+from riser_monitor.physics.model.params import RiserParams
+from riser_monitor.physics.model.regime import AlarmLevel, Regime
 
 SIGMA_Y = 3.8e8
 

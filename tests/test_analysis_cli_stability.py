@@ -83,8 +83,8 @@ def test_maps_regenerates_a_small_map_with_progress(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert "floquet_k_half" in proc.stderr            # progress on stderr
     written = json.loads(proc.stdout)["maps"]
-    from riser_monitor.physics.gridstore import GridMap
-    from riser_monitor.physics.stability_maps import floquet_map_specs
+    from riser_monitor.maps.store import GridMap
+    from riser_monitor.maps.stability_maps import floquet_map_specs
     spec = {s.name: s for s in floquet_map_specs()}["floquet_k_half"]
     grid = GridMap.load(written["floquet_k_half"], expected=spec.params)
     assert grid.variables["unstable"].shape == (5, 4)

@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from riser_monitor.physics.buckling import (BucklingMap, airy_determinant, critical_kappa,
+from riser_monitor.physics.linear.buckling import (BucklingMap, airy_determinant, critical_kappa,
                                             critical_set_down_m, static_buckling_map)
-from riser_monitor.physics.params import RiserParams
+from riser_monitor.physics.model.params import RiserParams
 
 P = RiserParams()
 
@@ -68,7 +68,7 @@ def test_paper_value_3_14_m_is_the_free_sway_variant():
     """Dropping eta(0) = eta(1) (C = 0 in eq. 19) gives psi_bottom = a'_1 (zero of Ai')."""
     from scipy import special
 
-    from riser_monitor.physics.buckling import critical_set_down_free_sway_m
+    from riser_monitor.physics.linear.buckling import critical_set_down_free_sway_m
     a_sway = critical_set_down_free_sway_m(P)
     ap1 = special.ai_zeros(1)[1][0]
     assert critical_kappa(P, a_sway)["psi_bottom"] == pytest.approx(ap1, abs=1e-4)

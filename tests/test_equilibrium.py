@@ -4,9 +4,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from riser_monitor.physics.equilibrium import dynamic_equilibrium, dominant_frequency
-from riser_monitor.physics.params import RiserParams
-from riser_monitor.physics.regime import Regime
+from riser_monitor.physics.nonlinear.equilibrium import dynamic_equilibrium, dominant_frequency
+from riser_monitor.physics.model.params import RiserParams
+from riser_monitor.physics.model.regime import Regime
 
 P = RiserParams()
 
@@ -60,7 +60,7 @@ def test_straight_riser_below_the_tongues_returns_to_rest():
 
 def test_heave_below_the_static_buckling_set_down_cannot_buckle_locally():
     """a = 3.0 m brings the bed tension to ~0 but not below the buckling load (a_c = 3.214 m)."""
-    from riser_monitor.physics.classify import buckling_check
+    from riser_monitor.physics.nonlinear.classify import buckling_check
     assert not buckling_check(P, 1.6, 3.0).statically_unstable_at_set_down
     assert buckling_check(P, 1.6, 3.3).statically_unstable_at_set_down
 
@@ -68,8 +68,8 @@ def test_heave_below_the_static_buckling_set_down_cannot_buckle_locally():
 def test_static_buckling_set_down_agrees_with_the_airy_solution():
     """Frozen finite-difference operator vs physics.buckling (eq. 19, Airy functions): 0.1 %."""
     from scipy.optimize import brentq
-    from riser_monitor.physics.buckling import critical_set_down_m
-    from riser_monitor.physics.classify import buckling_check
+    from riser_monitor.physics.linear.buckling import critical_set_down_m
+    from riser_monitor.physics.nonlinear.classify import buckling_check
     a_fd = brentq(lambda a: buckling_check(P, 1.0, a, 400).lowest_eigenvalue_set_down_per_s2, 3.0, 3.5,
                   xtol=1e-5)
     assert a_fd == pytest.approx(critical_set_down_m(P, "airy"), rel=1e-3)

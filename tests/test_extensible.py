@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_bvp, solve_ivp
 
-from riser_monitor.physics.extensible import ExtensibleTension, axial_mode_roots
-from riser_monitor.physics.gridstore import GridMap, MapMismatchError
-from riser_monitor.physics.params import RiserParams
-from riser_monitor.physics.tension import InextensibleTension, tension_model_for
+from riser_monitor.physics.model.extensible import ExtensibleTension, axial_mode_roots
+from riser_monitor.maps.store import GridMap, MapMismatchError
+from riser_monitor.physics.model.params import RiserParams
+from riser_monitor.physics.model.tension import InextensibleTension, tension_model_for
 
 TABLE1 = RiserParams()
 EXT = TABLE1.replace(tension_model="extensible")
@@ -164,7 +164,7 @@ def test_compensator_spring_from_the_total_stiffness_and_refusal_without_one():
 def test_static_buckling_with_the_extensible_riser_equals_the_papers():
     """Quasi-statically both models carry T_d = k h, so the static-buckling set-down is the
     same (paper section 3: 3.14 m; the eigen method of buckling.py gives 3.214 m)."""
-    from riser_monitor.physics.buckling import critical_set_down_m
+    from riser_monitor.physics.linear.buckling import critical_set_down_m
 
     ext = critical_set_down_m(EXT, method="eigen")
     inext = critical_set_down_m(TABLE1, method="eigen")
@@ -306,10 +306,10 @@ def test_modal_model_matches_a_finite_difference_rod_for_irregular_heave():
 
 
 def test_nonlinear_simulator_carries_the_depth_varying_tension():
-    """Through the seam, physics/fdm.py's simulator sees T_d(z, t) = k a g(z) sin(Omega t):
+    """Through the seam, physics/nonlinear/fdm.py's simulator sees T_d(z, t) = k a g(z) sin(Omega t):
     after the axial transient, its dynamic-tension profile has the closed-form amplitude (1 %)
     and grows toward the sea bed as 1 / cos(beta L) (not uniform as for the paper's riser)."""
-    from riser_monitor.physics.fdm import RiserSimulator
+    from riser_monitor.physics.nonlinear.fdm import RiserSimulator
 
     a, omega = 2.0, 1.65
     sim = RiserSimulator(EXT, segments=50, initial_amplitude=0.0)

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from riser_monitor.physics import fdm
-from riser_monitor.physics.fdm import (RiserSimulator, Discretization, reference_acceleration,
+from riser_monitor.physics.nonlinear import fdm
+from riser_monitor.physics.nonlinear.fdm import (RiserSimulator, Discretization, reference_acceleration,
                                        reference_rhs)
-from riser_monitor.physics.params import RiserParams
+from riser_monitor.physics.model.params import RiserParams
 
 P = RiserParams()
 
@@ -21,7 +21,7 @@ def harmonic(a, om):
 
 def test_discrete_natural_frequencies_match_the_papers_first_and_tenth():
     """Section 3.3: the first natural frequency is 0.137 rad/s, the tenth 1.38 rad/s."""
-    from riser_monitor.physics.equilibrium import static_modes
+    from riser_monitor.physics.nonlinear.equilibrium import static_modes
     freqs, _ = static_modes(Discretization.build(P, 400), 10)
     assert freqs[0] == pytest.approx(0.137, rel=5e-3)
     assert freqs[9] == pytest.approx(1.38, rel=5e-3)
@@ -239,7 +239,7 @@ def _linear_growth_rate(params, omega, amp, segments=400, windows=12):
 def test_linearised_growth_rate_agrees_with_floquet_theory():
     """Second method: Floquet multiplier of eq. (9) (physics.floquet, 16 modes) vs the growth of
     the linearised finite-difference system, a = 3 m, Omega = 1.6 rad/s: within 3 %."""
-    floquet = pytest.importorskip("riser_monitor.physics.floquet")
+    floquet = pytest.importorskip("riser_monitor.physics.linear.floquet")
     mu = floquet.max_multiplier(P, 1.6, 3.0).max_multiplier
     rate_floquet = np.log(mu) / (2 * np.pi / 1.6)
     assert _linear_growth_rate(P, 1.6, 3.0) == pytest.approx(rate_floquet, rel=0.03)
@@ -248,7 +248,7 @@ def test_linearised_growth_rate_agrees_with_floquet_theory():
 def test_local_buckling_instability_needs_more_galerkin_modes_than_resonance():
     """a = 4 m, Omega = 0.2 rad/s: the finite-difference system grows (S = 400), Floquet with
     16 modes says stable, with 40 modes unstable (the buckling shape is ~100 m long at the bed)."""
-    floquet = pytest.importorskip("riser_monitor.physics.floquet")
+    floquet = pytest.importorskip("riser_monitor.physics.linear.floquet")
     assert _linear_growth_rate(P, 0.2, 4.0) > 0.002
     assert floquet.max_multiplier(P, 0.2, 4.0, n_modes=16).max_multiplier < 1.0
     assert floquet.max_multiplier(P, 0.2, 4.0, n_modes=40).max_multiplier > 1.0

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 from scipy import optimize, special
 
-from riser_monitor.physics import floquet
-from riser_monitor.physics.modes import compute_modes
-from riser_monitor.physics.params import RiserParams
+from riser_monitor.physics.linear import floquet
+from riser_monitor.physics.linear.modes import compute_modes
+from riser_monitor.physics.model.params import RiserParams
 
 P = RiserParams()
 
@@ -154,7 +154,7 @@ def test_without_damping_tongues_begin_at_the_horizontal_axis():
 
 def test_depth_varying_tension_model_goes_through_the_seam():
     """For a model with g(z, Omega) != 1, G is rebuilt per Omega; fast == reference still."""
-    from riser_monitor.physics.tension import tension_model_for
+    from riser_monitor.physics.model.tension import tension_model_for
     p = P.replace(tension_model="extensible")
     try:
         tension_model_for(p)

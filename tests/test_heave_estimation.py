@@ -1,4 +1,4 @@
-"""Sliding-window heave estimation (physics/heave.py): accuracy and robustness to real sensors."""
+"""Sliding-window heave estimation (monitor/heave.py): accuracy and robustness to real sensors."""
 from __future__ import annotations
 
 import math
@@ -6,9 +6,9 @@ import math
 import numpy as np
 import pytest
 
-from riser_monitor.physics.heave import (DEFAULT_WINDOW_S, HeaveEstimatorConfig, HeaveWindow,
+from riser_monitor.monitor.heave import (DEFAULT_WINDOW_S, HeaveEstimatorConfig, HeaveWindow,
                                          estimate_window)
-from riser_monitor.physics.seastate import HarmonicHeave, IrregularHeave
+from riser_monitor.monitor.seastate import HarmonicHeave, IrregularHeave
 
 
 def _fill(window, t, h):

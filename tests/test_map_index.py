@@ -7,13 +7,13 @@ path to one is refused.
 import numpy as np
 import pytest
 
-from riser_monitor.physics import floquet
-from riser_monitor.physics.equilibrium_maps import (MAP_DIR, PAPER_AMPLITUDE_GRID, PAPER_OMEGA_GRID,
+from riser_monitor.physics.linear import floquet
+from riser_monitor.maps.equilibrium_maps import (MAP_DIR, PAPER_AMPLITUDE_GRID, PAPER_OMEGA_GRID,
                                                     find_equilibrium_map_path, load_equilibrium_map)
-from riser_monitor.physics.gridstore import GridMap, MapMismatchError
-from riser_monitor.physics.map_index import map_index
-from riser_monitor.physics.params import RiserParams
-from riser_monitor.physics.stability_maps import (MAPS_DIR, find_floquet_map_path, load_floquet_map,
+from riser_monitor.maps.store import GridMap, MapMismatchError
+from riser_monitor.maps.catalogue import map_index
+from riser_monitor.physics.model.params import RiserParams
+from riser_monitor.maps.stability_maps import (MAPS_DIR, find_floquet_map_path, load_floquet_map,
                                                   shipped_map_path)
 
 INEXT = RiserParams()

@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from riser_monitor.physics.modes import (compute_modes, fd_frequencies,
+from riser_monitor.physics.linear.modes import (compute_modes, fd_frequencies,
                                          string_limit_frequencies)
-from riser_monitor.physics.params import RiserParams
+from riser_monitor.physics.model.params import RiserParams
 
 P = RiserParams()
 

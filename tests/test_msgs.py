@@ -106,14 +106,14 @@ def _constants(msg_type, prefix):
 
 @pytest.mark.parametrize("name", ["StabilityAssessment", "RegimeAlarm"])
 def test_regime_constants_equal_the_physics_regime_enum(name):
-    from riser_monitor.physics.regime import Regime
+    from riser_monitor.physics.model.regime import Regime
 
     constants = _constants(_msg_class(name), "REGIME_")
     assert constants == {r.name: int(r) for r in Regime}
 
 
 def test_alarm_level_constants_equal_the_physics_alarm_levels():
-    from riser_monitor.physics.regime import AlarmLevel
+    from riser_monitor.physics.model.regime import AlarmLevel
 
     constants = _constants(_msg_class("RegimeAlarm"), "LEVEL_")
     assert constants == {lvl.name: int(lvl) for lvl in AlarmLevel}

@@ -18,16 +18,16 @@ require_ros("rclpy", "riser_msgs")
 from geometry_msgs.msg import PointStamped  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 
-from riser_monitor.physics.gridstore import MapMismatchError  # noqa: E402
-from riser_monitor.physics.params import RiserParams  # noqa: E402
-from riser_monitor.physics.regime import AlarmLevel, Regime  # noqa: E402
+from riser_monitor.maps.store import MapMismatchError  # noqa: E402
+from riser_monitor.physics.model.params import RiserParams  # noqa: E402
+from riser_monitor.physics.model.regime import AlarmLevel, Regime  # noqa: E402
 
 PARAMS = RiserParams()
 
 
 @pytest.fixture(scope="module")
 def floquet_path(tmp_path_factory):
-    from riser_monitor.physics.floquet import stability_map
+    from riser_monitor.physics.linear.floquet import stability_map
     grid = stability_map(PARAMS, np.linspace(0.1, 2.2, 22), np.linspace(0.0, 5.0, 21),
                          progress=False)
     return str(grid.save(tmp_path_factory.mktemp("maps") / "floquet_small.nc"))
@@ -172,7 +172,7 @@ def test_suite_gives_the_paper_regime_and_alarm_level(ros, floquet_path, a, omeg
 
 def test_suite_with_the_shipped_equilibrium_map_predicts_the_sub_critical_stress(ros,
                                                                                   floquet_path):
-    from riser_monitor.pipeline import load_equilibrium
+    from riser_monitor.monitor.chain import load_equilibrium
     grid, note = load_equilibrium(PARAMS)
     if grid is None:
         pytest.skip(f"no equilibrium map shipped: {note}")

@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from riser_monitor.physics.params import RiserParams, params_with_overrides
+from riser_monitor.physics.model.params import RiserParams, params_with_overrides
 
 
 def test_defaults_are_table_1():

@@ -1,4 +1,4 @@
-"""The monitor chain as plain Python (riser_monitor.pipeline): paper example points -> regime and alarm.
+"""The monitor chain as plain Python (riser_monitor.monitor.chain): paper example points -> regime and alarm.
 
 Real physics in small configurations: a 22 x 21 Floquet map over the paper's range computed
 here (N = default modes), the Airy critical set-down, a 100-segment simulator.
@@ -10,28 +10,28 @@ import math
 import numpy as np
 import pytest
 
-from riser_monitor.physics.alarm_logic import AlarmOutput, AlarmPolicy
-from riser_monitor.physics.assessment import RiserStateSummary, StabilityResult
-from riser_monitor.physics.gridstore import MapMismatchError
-from riser_monitor.physics.heave import HeaveEstimate, HeaveEstimatorConfig
-from riser_monitor.physics.params import RiserParams
-from riser_monitor.physics.regime import AlarmLevel, Regime
-from riser_monitor.physics.seastate import HarmonicHeave
-from riser_monitor.pipeline import MonitorConfig, MonitorPipeline
+from riser_monitor.monitor.alarm_logic import AlarmOutput, AlarmPolicy
+from riser_monitor.monitor.assessment import RiserStateSummary, StabilityResult
+from riser_monitor.maps.store import MapMismatchError
+from riser_monitor.monitor.heave import HeaveEstimate, HeaveEstimatorConfig
+from riser_monitor.physics.model.params import RiserParams
+from riser_monitor.physics.model.regime import AlarmLevel, Regime
+from riser_monitor.monitor.seastate import HarmonicHeave
+from riser_monitor.monitor.chain import MonitorConfig, MonitorPipeline
 
 PARAMS = RiserParams()
 
 
 @pytest.fixture(scope="module")
 def floquet_map():
-    from riser_monitor.physics.floquet import stability_map
+    from riser_monitor.physics.linear.floquet import stability_map
     return stability_map(PARAMS, np.linspace(0.1, 2.2, 22), np.linspace(0.0, 5.0, 21),
                          progress=False)
 
 
 @pytest.fixture(scope="module")
 def critical():
-    from riser_monitor.physics.buckling import critical_set_down_m
+    from riser_monitor.physics.linear.buckling import critical_set_down_m
     return critical_set_down_m(PARAMS)
 
 
@@ -182,7 +182,7 @@ def test_a_long_dropout_holds_the_model_still_instead_of_inventing_heave(floquet
 
 
 def test_build_up_scenario_raises_the_alarm_step_by_step(floquet_map, critical):
-    from riser_monitor.physics.seastate import build_up_scenario
+    from riser_monitor.monitor.seastate import build_up_scenario
     pipe = MonitorPipeline(PARAMS, config(window_s=40.0), floquet_map=floquet_map,
                            critical_set_down_m=critical)
     src = build_up_scenario(hold_s=80.0, ramp_s=40.0, noise_std_m=0.05, seed=2)

@@ -4,10 +4,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from riser_monitor.physics.classify import RegimeCriteria, classify_regime, silent_fraction
-from riser_monitor.physics.gridstore import MapMismatchError
-from riser_monitor.physics.params import RiserParams
-from riser_monitor.physics.regime import Regime
+from riser_monitor.physics.nonlinear.classify import RegimeCriteria, classify_regime, silent_fraction
+from riser_monitor.maps.store import MapMismatchError
+from riser_monitor.physics.model.params import RiserParams
+from riser_monitor.physics.model.regime import Regime
 
 P = RiserParams()
 BUCKLING = dict(statically_unstable_mean=False, compression_at_sea_bed=True,
@@ -57,8 +57,8 @@ def test_criteria_are_validated():
 
 
 def test_small_equilibrium_map_matches_single_runs_and_round_trips(tmp_path):
-    from riser_monitor.physics.equilibrium import dynamic_equilibrium
-    from riser_monitor.physics.equilibrium_maps import equilibrium_map, load_equilibrium_map
+    from riser_monitor.physics.nonlinear.equilibrium import dynamic_equilibrium
+    from riser_monitor.maps.equilibrium_maps import equilibrium_map, load_equilibrium_map
     om, am = np.array([0.2, 1.6]), np.array([1.0, 4.5])
     g = equilibrium_map(P, om, am, segments=100, workers=2, progress=False)
     assert g.kind == "equilibrium" and g.metadata["segments"] == 100
@@ -76,7 +76,7 @@ def test_small_equilibrium_map_matches_single_runs_and_round_trips(tmp_path):
 def test_shipped_map_reproduces_the_papers_three_areas():
     """Fig. 5: sub-critical buckling at high a and low Omega, super-critical at high a and
     high Omega, parametric resonance at moderate a and higher Omega, stable at small a."""
-    from riser_monitor.physics.equilibrium_maps import load_equilibrium_map
+    from riser_monitor.maps.equilibrium_maps import load_equilibrium_map
     try:
         g = load_equilibrium_map(P)
     except FileNotFoundError:

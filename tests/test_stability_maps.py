@@ -2,11 +2,11 @@
 import numpy as np
 import pytest
 
-from riser_monitor.physics import floquet
-from riser_monitor.physics.buckling import critical_set_down_m
-from riser_monitor.physics.gridstore import GridMap, MapMismatchError
-from riser_monitor.physics.params import RiserParams
-from riser_monitor.physics.stability_maps import (MAPS_DIR, count_changed_cells,
+from riser_monitor.physics.linear import floquet
+from riser_monitor.physics.linear.buckling import critical_set_down_m
+from riser_monitor.maps.store import GridMap, MapMismatchError
+from riser_monitor.physics.model.params import RiserParams
+from riser_monitor.maps.stability_maps import (MAPS_DIR, count_changed_cells,
                                                   floquet_map_specs, load_buckling_map,
                                                   load_floquet_map, shipped_map_path)
 

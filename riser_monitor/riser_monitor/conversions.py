@@ -1,7 +1,7 @@
 """Message <-> dataclass/numpy conversions for the riser_msgs types and the standard messages used.
 
 Nothing else lives here: no node logic, no physics.  The dataclasses are those of the pure
-core (physics/heave.py, physics/assessment.py, physics/alarm_logic.py), so that the nodes, the
+core (monitor/heave.py, monitor/assessment.py, monitor/alarm_logic.py), so that the nodes, the
 offline pipeline and the bag tools speak the same records.  Times are float seconds
 (``stamp_s``) in the core and ``builtin_interfaces/Time`` in messages.
 """
@@ -20,10 +20,10 @@ from riser_msgs.msg import StabilityAssessment as StabilityAssessmentMsg
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from .physics.alarm_logic import DIAGNOSTIC_LEVEL, AlarmOutput
-from .physics.assessment import RiserStateSummary, StabilityResult
-from .physics.heave import HeaveEstimate, harmonic_share
-from .physics.regime import AlarmLevel, Regime
+from .monitor.alarm_logic import DIAGNOSTIC_LEVEL, AlarmOutput
+from .monitor.assessment import RiserStateSummary, StabilityResult
+from .monitor.heave import HeaveEstimate, harmonic_share
+from .physics.model.regime import AlarmLevel, Regime
 
 _UINT32_MAX = 2**32 - 1
 

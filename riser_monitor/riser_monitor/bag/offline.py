@@ -2,7 +2,7 @@
 
 No ROS graph and no rclpy: heave messages (``geometry_msgs/msg/PointStamped``, z = heave [m],
 positive up) are decoded from the bag's own schema (``mcap_ros2``), pushed through
-:class:`riser_monitor.pipeline.MonitorPipeline` on data time (the header stamps, as the live
+:class:`riser_monitor.monitor.chain.MonitorPipeline` on data time (the header stamps, as the live
 nodes do), and the outputs are written as ``riser_msgs`` CDR (serialized by ``rosbags`` from
 the installed ``.msg`` definitions) to an output bag, each with the log time of the heave
 message that produced it:
@@ -282,8 +282,8 @@ def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topi
         raise UndecodableTypeError(f"{str(bag)!r}: {topic!r} does not carry PointStamped heave")
 
     if pipeline is None:
-        from riser_monitor.pipeline import MonitorConfig, MonitorPipeline
-        from riser_monitor.physics.params import RiserParams
+        from riser_monitor.monitor.chain import MonitorConfig, MonitorPipeline
+        from riser_monitor.physics.model.params import RiserParams
         pipeline = MonitorPipeline(params or RiserParams(), config or MonitorConfig())
 
     definitions = definitions or DefinitionSource()

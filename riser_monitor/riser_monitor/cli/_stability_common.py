@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import argparse
 
-from riser_monitor.physics.params import TENSION_MODELS
+from riser_monitor.physics.model.params import TENSION_MODELS
 
 
 def add_tension_model_argument(parser: argparse.ArgumentParser) -> None:
@@ -34,7 +34,7 @@ def finite_float(text: str) -> float:
 
 def checked_tension_model(parser, params):
     """The tension model object, or a one-line error (exit 2) if it is not available."""
-    from riser_monitor.physics.tension import tension_model_for
+    from riser_monitor.physics.model.tension import tension_model_for
     try:
         return tension_model_for(params)
     except ValueError as exc:

@@ -17,7 +17,7 @@ def add_parser(subparsers):
 
 
 def run(parser, args) -> int:
-    from riser_monitor.physics.buckling import critical_kappa, critical_set_down_m
+    from riser_monitor.physics.linear.buckling import critical_kappa, critical_set_down_m
 
     params = common.params_from_args(parser, args, tension_model=args.tension_model)
     model = checked_tension_model(parser, params)

@@ -24,7 +24,7 @@ def add_parser(subparsers):
 
 
 def run(parser, args) -> int:
-    from riser_monitor.physics import buckling, floquet
+    from riser_monitor.physics.linear import buckling, floquet
 
     if not 0.01 <= args.omega <= 50.0:
         # the integration costs steps in proportion to 1/Omega; below 0.01 rad/s it would run for

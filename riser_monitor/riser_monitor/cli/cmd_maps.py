@@ -35,7 +35,7 @@ def add_parser(subparsers):
 
 
 def run(parser, args) -> int:
-    from riser_monitor.physics import stability_maps as sm
+    from riser_monitor.maps import stability_maps as sm
 
     if args.param:
         parser.error("maps are generated for the paper's riser; --param is not accepted here "
@@ -65,10 +65,10 @@ def run(parser, args) -> int:
 
 def plot_all(maps_dir: Path, img_dir: Path) -> list[Path]:
     """Draw docs/img/stability_fig2.png, stability_fig3.png and stability_buckling.png."""
-    from riser_monitor.physics import plotting, stability_maps as sm
-    from riser_monitor.physics.buckling import critical_set_down_m
-    from riser_monitor.physics.gridstore import GridMap
-    from riser_monitor.physics.modes import compute_modes
+    from riser_monitor.maps import plotting, stability_maps as sm
+    from riser_monitor.physics.linear.buckling import critical_set_down_m
+    from riser_monitor.maps.store import GridMap
+    from riser_monitor.physics.linear.modes import compute_modes
 
     specs = {s.name: s for s in sm.floquet_map_specs()}
 

@@ -22,7 +22,7 @@ def add_parser(subparsers):
 
 
 def run(parser, args) -> int:
-    from riser_monitor.physics.modes import compute_modes, fd_frequencies
+    from riser_monitor.physics.linear.modes import compute_modes, fd_frequencies
 
     params = common.params_from_args(parser, args, tension_model=args.tension_model)
     checked_tension_model(parser, params)

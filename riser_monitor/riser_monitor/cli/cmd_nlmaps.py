@@ -36,8 +36,8 @@ def add_parser(subparsers):
 
 
 def run(parser, args) -> int:
-    from riser_monitor.physics import equilibrium_maps as em
-    from riser_monitor.physics.equilibrium import DEFAULT_MAX_DURATION_S
+    from riser_monitor.maps import equilibrium_maps as em
+    from riser_monitor.physics.nonlinear.equilibrium import DEFAULT_MAX_DURATION_S
 
     if args.segments < 4:
         parser.error(f"--segments must be >= 4, got {args.segments}")
@@ -96,7 +96,7 @@ def plot_maps(maps: dict, img_dir: Path) -> list[str]:
     import matplotlib.pyplot as plt
     from matplotlib.colors import BoundaryNorm, ListedColormap
 
-    from riser_monitor.physics.regime import Regime
+    from riser_monitor.physics.model.regime import Regime
 
     img_dir.mkdir(parents=True, exist_ok=True)
     out = []
@@ -168,8 +168,8 @@ def plot_examples(img_dir: Path, segments: int = 400, params=None) -> tuple[list
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from riser_monitor.physics.equilibrium import dynamic_equilibrium
-    from riser_monitor.physics.params import RiserParams
+    from riser_monitor.physics.nonlinear.equilibrium import dynamic_equilibrium
+    from riser_monitor.physics.model.params import RiserParams
 
     params = params or RiserParams()
     img_dir.mkdir(parents=True, exist_ok=True)
@@ -244,7 +244,7 @@ def plot_floquet_comparison(eq_map, img_dir: Path) -> tuple[str | None, dict]:
     import matplotlib.pyplot as plt
 
     try:
-        from riser_monitor.physics.stability_maps import load_floquet_map
+        from riser_monitor.maps.stability_maps import load_floquet_map
         fl = load_floquet_map(eq_map.params)
     except Exception as exc:  # map not shipped yet / other riser
         return None, {"error": f"no Floquet map: {exc}"}

@@ -82,7 +82,7 @@ def _run(parser, args, params) -> int:
             parser.error(f"--omega must lie in (0, 50] rad/s, got {args.omega}")
         if not (math.isfinite(args.amplitude) and args.amplitude >= 0):
             parser.error(f"--amplitude must be >= 0, got {args.amplitude}")
-        from riser_monitor.physics.equilibrium import DEFAULT_MAX_DURATION_S, dynamic_equilibrium, window_length_s
+        from riser_monitor.physics.nonlinear.equilibrium import DEFAULT_MAX_DURATION_S, dynamic_equilibrium, window_length_s
         max_d = args.duration if args.duration is not None else DEFAULT_MAX_DURATION_S
         if max_d < window_length_s(args.omega)[0]:
             parser.error(f"--duration must be at least one analysis window "
@@ -104,9 +104,9 @@ def _run(parser, args, params) -> int:
         t, h = t[keep], h[keep]
         if t.size < 3:
             parser.error("--duration leaves fewer than 3 heave samples")
-    from riser_monitor.physics.classify import buckling_check, classify_regime, silent_fraction
-    from riser_monitor.physics.equilibrium import dominant_frequency
-    from riser_monitor.physics.fdm import RiserSimulator
+    from riser_monitor.physics.nonlinear.classify import buckling_check, classify_regime, silent_fraction
+    from riser_monitor.physics.nonlinear.equilibrium import dominant_frequency
+    from riser_monitor.physics.nonlinear.fdm import RiserSimulator
 
     sim = RiserSimulator(params, args.segments)
     total = float(t[-1])

@@ -8,7 +8,7 @@ import sys
 
 import numpy as np
 
-from riser_monitor.physics.params import ALIASES, RiserParams, params_with_overrides
+from riser_monitor.physics.model.params import ALIASES, RiserParams, params_with_overrides
 
 
 def add_common_arguments(parser: argparse.ArgumentParser) -> None:

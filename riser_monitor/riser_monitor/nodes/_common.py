@@ -16,9 +16,9 @@ from pathlib import Path
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
 
-from ..physics.alarm_logic import AlarmPolicy
-from ..physics.heave import HeaveEstimatorConfig
-from ..physics.params import RiserParams
+from ..monitor.alarm_logic import AlarmPolicy
+from ..monitor.heave import HeaveEstimatorConfig
+from ..physics.model.params import RiserParams
 
 #: Topic names (relative: ``-r __ns:=/riser_a`` relocates the suite; /diagnostics is absolute)
 HEAVE_TOPIC = "platform/heave"

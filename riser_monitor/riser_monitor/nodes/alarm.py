@@ -18,7 +18,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
 
 from .. import conversions
-from ..physics.alarm_logic import AlarmLogic
+from ..monitor.alarm_logic import AlarmLogic
 from . import _common as c
 
 

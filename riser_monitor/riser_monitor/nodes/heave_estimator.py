@@ -6,7 +6,7 @@ sensor-data QoS; publishes riser_msgs/HeaveEstimate on ``heave/estimate`` (relia
 ``estimate_period_s`` of DATA time (sample stamps), computed in the callback of the sample
 that makes it due, so the latency is one fit (~ms).  When samples stop, a timer keeps
 publishing estimates for the data clock ``newest stamp + time since it arrived``: the window
-drains and the estimate turns invalid.  Numerics: ``riser_monitor.physics.heave``.
+drains and the estimate turns invalid.  Numerics: ``riser_monitor.monitor.heave``.
 """
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ from rclpy.node import Node
 from std_msgs.msg import Float64
 
 from .. import conversions
-from ..pipeline import EstimatorStage
+from ..monitor.chain import EstimatorStage
 from . import _common as c
 
 

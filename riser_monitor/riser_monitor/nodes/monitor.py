@@ -22,7 +22,7 @@ import sys
 from rclpy.node import Node
 
 from .. import conversions
-from ..physics.regime import AlarmLevel
+from ..physics.model.regime import AlarmLevel
 from . import _common as c
 from .alarm import AlarmNode
 from .heave_estimator import HeaveEstimatorNode

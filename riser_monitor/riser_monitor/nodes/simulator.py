@@ -27,7 +27,7 @@ from std_msgs.msg import Float64
 from visualization_msgs.msg import MarkerArray
 
 from .. import conversions
-from ..pipeline import (EstimatorStage, MonitorConfig, SimulatorStage, heave_point,
+from ..monitor.chain import (EstimatorStage, MonitorConfig, SimulatorStage, heave_point,
                         load_equilibrium)
 from . import _common as c
 

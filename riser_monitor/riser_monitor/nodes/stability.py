@@ -4,7 +4,7 @@ Subscribes ``heave/estimate``; for each valid estimate publishes riser_msgs/Stab
 on ``riser/stability``: largest Floquet multiplier (paper eq. 16) interpolated in the map,
 growth rate, stable or not, distance along a to the nearest boundary, critical set-down of
 static buckling (eqs. 18-19) and the margin to it, the regime (equilibrium map when present,
-else Floquet + static margin: physics/assessment.py), which map answered, outside-map flag.
+else Floquet + static margin: monitor/assessment.py), which map answered, outside-map flag.
 
 At start-up the riser parameters (``riser.*``, read-only) are frozen into RiserParams and the
 map is loaded for THEM: a map computed for another riser (fingerprint differs) is refused with
@@ -17,7 +17,7 @@ import sys
 from rclpy.node import Node
 
 from .. import conversions
-from ..pipeline import StabilityStage, load_equilibrium, load_floquet
+from ..monitor.chain import StabilityStage, load_equilibrium, load_floquet
 from . import _common as c
 
 
@@ -48,7 +48,7 @@ class StabilityNode(Node):
         except Exception as exc:
             log.fatal(f"refusing to start: {exc}")
             raise
-        from ..physics.buckling import critical_set_down_m
+        from ..physics.linear.buckling import critical_set_down_m
         crit = critical_set_down_m(self.params)
         self.stage = StabilityStage(self.params, grid, crit, equilibrium_map=eq_grid,
                                     map_name=name, heave_point_mode=mode,

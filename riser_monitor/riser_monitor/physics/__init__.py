@@ -2,6 +2,6 @@
 
 Never imports rclpy or message packages (a test checks this).
 """
-from .params import RiserParams, params_with_overrides
+from .model.params import RiserParams, params_with_overrides
 
 __all__ = ["RiserParams", "params_with_overrides"]

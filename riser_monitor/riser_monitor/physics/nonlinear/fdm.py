@@ -55,8 +55,8 @@ from typing import Callable
 import numpy as np
 from scipy.linalg import expm
 
-from .params import RiserParams
-from .tension import tension_model_for
+from ..model.params import RiserParams
+from ..model.tension import tension_model_for
 
 try:  # numba is optional: the numpy scheme gives the same numbers, slower
     import numba

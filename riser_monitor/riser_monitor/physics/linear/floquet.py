@@ -44,10 +44,10 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, prange
 
-from .gridstore import GridMap
+from ...maps.store import GridMap
 from .modes import compute_modes
-from .params import RiserParams
-from .tension import tension_model_for
+from ..model.params import RiserParams
+from ..model.tension import tension_model_for
 
 DEFAULT_N_MODES = 16          # converged choice: verdicts for a < a_crit unchanged from N = 16 to 20 (docs)
 STABILITY_TOLERANCE = 1e-6    # unstable if max |mu| > 1 + tol (undamped maps sit at |mu| = 1)

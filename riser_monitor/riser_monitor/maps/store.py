@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 from scipy.io import netcdf_file
 
-from .params import RiserParams
+from ..physics.model.params import RiserParams
 
 FORMAT_VERSION = 1
 

@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .buckling import BucklingMap
-from .gridstore import GridMap
+from ..physics.linear.buckling import BucklingMap
+from .store import GridMap
 
 
 def _pyplot():

@@ -25,10 +25,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .buckling import BucklingMap, critical_set_down_m, static_buckling_map
-from .gridstore import GridMap, MapMismatchError
-from .map_index import find_maps, shipped_listing
-from .params import RiserParams
+from ..physics.linear.buckling import BucklingMap, critical_set_down_m, static_buckling_map
+from .store import GridMap, MapMismatchError
+from .catalogue import find_maps, shipped_listing
+from ..physics.model.params import RiserParams
 
 MAPS_DIR = Path(__file__).resolve().parents[1] / "data" / "maps"
 OMEGA_RANGE_RAD_S = (0.1, 2.2)        # paper section 3.3
@@ -135,7 +135,7 @@ def generate_maps(out_dir: Path | None = None, n_modes: int | None = None,
                   names: list[str] | None = None, base: RiserParams | None = None,
                   progress: bool = True, buckling: bool = True) -> dict:
     """(Re)compute the shipped maps; returns {name: path}.  Progress lines on stderr."""
-    from . import floquet
+    from ..physics.linear import floquet
 
     out_dir = Path(out_dir) if out_dir is not None else MAPS_DIR
     n_modes = floquet.DEFAULT_N_MODES if n_modes is None else int(n_modes)

@@ -36,7 +36,7 @@ from dataclasses import dataclass
 
 from .assessment import RiserStateSummary, StabilityResult
 from .heave import HeaveEstimate
-from .regime import AlarmLevel, Regime
+from ..physics.model.regime import AlarmLevel, Regime
 
 _LOCAL_BUCKLING = (Regime.SUBCRITICAL_LOCAL_BUCKLING, Regime.SUPERCRITICAL_LOCAL_BUCKLING)
 

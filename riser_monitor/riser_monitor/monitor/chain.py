@@ -8,12 +8,12 @@ heave stamps): deterministic, and as fast as the CPU allows.
 Stages
 ------
 :class:`EstimatorStage`   screens samples, fits the sliding window every ``estimate_period_s``
-                          (physics/heave.py).
+                          (monitor/heave.py).
 :class:`StabilityStage`   looks the Floquet map, the critical set-down and (when present) the
-                          equilibrium map up at the heave point (physics/assessment.py).
-:class:`SimulatorStage`   drives the nonlinear finite-difference riser (physics/fdm.py) with the
+                          equilibrium map up at the heave point (monitor/assessment.py).
+:class:`SimulatorStage`   drives the nonlinear finite-difference riser (physics/nonlinear/fdm.py) with the
                           MEASURED, screened heave samples, plus the look-ahead.
-:class:`AlarmLogic`       policy and hysteresis (physics/alarm_logic.py).
+:class:`AlarmLogic`       policy and hysteresis (monitor/alarm_logic.py).
 
 Usage::
 
@@ -33,13 +33,13 @@ from pathlib import Path
 
 import numpy as np
 
-from .physics.alarm_logic import AlarmLogic, AlarmOutput, AlarmPolicy
-from .physics.assessment import (LookAhead, RiserStateSummary, StabilityResult, assess_stability,
+from .alarm_logic import AlarmLogic, AlarmOutput, AlarmPolicy
+from .assessment import (LookAhead, RiserStateSummary, StabilityResult, assess_stability,
                                  look_ahead_from_map)
-from .physics.gridstore import GridMap, MapMismatchError
-from .physics.heave import HeaveEstimate, HeaveEstimatorConfig, HeaveWindow, harmonic_share
-from .physics.params import RiserParams
-from .physics.regime import Regime
+from ..maps.store import GridMap, MapMismatchError
+from .heave import HeaveEstimate, HeaveEstimatorConfig, HeaveWindow, harmonic_share
+from ..physics.model.params import RiserParams
+from ..physics.model.regime import Regime
 
 HEAVE_POINTS = ("auto", "harmonic", "spectral")
 LOOKAHEADS = ("auto", "map", "forward", "none")
@@ -91,7 +91,7 @@ class MonitorConfig:
 # ---------------------------------------------------------------------------------------
 def load_floquet(params: RiserParams, path: str = "") -> tuple[GridMap, str]:
     """The Floquet map for ``params`` (MapMismatchError for another riser) and its name."""
-    from .physics import stability_maps as sm
+    from ..maps import stability_maps as sm
     grid = sm.load_floquet_map(params, path or None)
     if path:
         return grid, Path(path).name
@@ -110,7 +110,7 @@ def load_equilibrium(params: RiserParams, path: str = "") -> tuple[GridMap | Non
         grid = GridMap.load(path, expected=params)
         return grid, Path(path).name
     try:
-        from .physics.equilibrium_maps import load_equilibrium_map
+        from ..maps.equilibrium_maps import load_equilibrium_map
     except ImportError as exc:
         return None, f"no equilibrium maps available ({exc})"
     try:
@@ -222,7 +222,7 @@ class SimulatorStage:
 
     def __init__(self, params: RiserParams, config: MonitorConfig,
                  equilibrium_map: GridMap | None = None):
-        from .physics.fdm import RiserSimulator
+        from ..physics.nonlinear.fdm import RiserSimulator
 
         self.params = params
         self.config = config
@@ -379,7 +379,7 @@ class MonitorPipeline:
             equilibrium_map, self.equilibrium_note = load_equilibrium(
                 params, config.equilibrium_map_path)
         if critical_set_down_m is None:
-            from .physics.buckling import critical_set_down_m as _crit
+            from ..physics.linear.buckling import critical_set_down_m as _crit
             critical_set_down_m = _crit(params)
         self.estimator = EstimatorStage(config.estimator, config.estimate_period_s)
         self.stability = StabilityStage(params, floquet_map, critical_set_down_m,

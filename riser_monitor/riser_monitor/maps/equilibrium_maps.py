@@ -19,10 +19,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .equilibrium import DEFAULT_MAX_DURATION_S, dynamic_equilibrium
-from .gridstore import GridMap, MapMismatchError
-from .map_index import find_maps, shipped_listing
-from .params import RiserParams
+from ..physics.nonlinear.equilibrium import DEFAULT_MAX_DURATION_S, dynamic_equilibrium
+from .store import GridMap, MapMismatchError
+from .catalogue import find_maps, shipped_listing
+from ..physics.model.params import RiserParams
 
 MAP_DIR = Path(__file__).resolve().parent.parent / "data" / "maps"
 
@@ -82,7 +82,7 @@ def equilibrium_map(params: RiserParams, omega_grid=PAPER_OMEGA_GRID, amplitude_
             for name in VARIABLES}
     t0 = time.perf_counter()
     cpu = 0.0
-    from .fdm import compile_kernel
+    from ..physics.nonlinear.fdm import compile_kernel
     compile_kernel()  # compile / load the numba cache once, before forking
     if workers == 1:
         results = map(_point, jobs)
@@ -148,5 +148,5 @@ def load_equilibrium_map(params: RiserParams, path: str | os.PathLike | None = N
 
 
 def _index(maps_dir):
-    from .map_index import map_index
+    from .catalogue import map_index
     return map_index(maps_dir)

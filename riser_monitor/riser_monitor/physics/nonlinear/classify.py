@@ -41,9 +41,9 @@ import numpy as np
 from scipy.linalg import eigvals_banded
 
 from .fdm import Discretization
-from .params import RiserParams
-from .regime import Regime
-from .tension import tension_model_for
+from ..model.params import RiserParams
+from ..model.regime import Regime
+from ..model.tension import tension_model_for
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -34,8 +34,8 @@ from scipy.linalg import eig_banded
 
 from .classify import RegimeCriteria, buckling_check, classify_regime, silent_fraction
 from .fdm import DEFAULT_INITIAL_AMPLITUDE, VALIDITY_SLOPE_SQUARED, Discretization, RiserSimulator
-from .params import RiserParams
-from .regime import Regime
+from ..model.params import RiserParams
+from ..model.regime import Regime
 
 DEFAULT_MAX_DURATION_S = 3000.0
 DEFAULT_MODES = 20

@@ -34,8 +34,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import linalg
 
-from .params import RiserParams
-from .tension import tension_model_for
+from ..model.params import RiserParams
+from ..model.tension import tension_model_for
 
 _QUAD_POINTS = 8          # Gauss-Legendre points per panel for coupling quadrature
 

@@ -36,8 +36,8 @@ import numpy as np
 from scipy import linalg, optimize, special
 
 from .modes import ritz_matrices
-from .params import RiserParams
-from .tension import tension_model_for
+from ..model.params import RiserParams
+from ..model.tension import tension_model_for
 
 try:  # the recurrence is sequential; numba makes it ~100x faster than a Python loop
     from numba import njit
@@ -229,7 +229,7 @@ class BucklingMap:
 
         from scipy.io import netcdf_file
 
-        from .gridstore import _attr
+        from ...maps.store import _attr
 
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .regime import Regime
+from ..physics.model.regime import Regime
 
 #: Section 4.3: below this frequency local buckling pulses do not amplify each other.
 SUBCRITICAL_MAX_FREQUENCY_RAD_S = 0.5
