@@ -5,7 +5,7 @@ For each scenario one process-private ROS graph (loopback, private domain id) ru
 
     clock driver -> /clock (sim time, advanced in lock-step)
     synthetic heave (riser_monitor.nodes.synthetic_heave, or a real rclpy publisher of the
-                     same monitor/seastate.py source when that node is absent)
+                     same monitor/synthetic.py source when that node is absent)
     heave_estimator, stability, simulator, alarm   (the monitor's nodes, use_sim_time)
     record          (riser_monitor.nodes.record, log time = sim time)
 
@@ -34,7 +34,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "riser_monitor"))
 sys.path.insert(0, str(ROOT / "tests"))
 
-from riser_monitor.physics import seastate  # noqa: E402
+from riser_monitor.monitor import synthetic  # noqa: E402
 
 EPOCH_S = 1_767_225_600  # 2026-01-01T00:00:00Z: bag times look like real recordings
 
@@ -43,14 +43,14 @@ EPOCH_S = 1_767_225_600  # 2026-01-01T00:00:00Z: bag times look like real record
 class Scenario:
     name: str
     description: str
-    source: seastate.HeaveSource
+    source: synthetic.HeaveSource
     duration_s: float
     paper_regime: str              # regime the paper (Figs. 2-12) gives for this heave
     heave: dict
 
 
 def scenarios() -> dict[str, Scenario]:
-    H = seastate.HarmonicHeave
+    H = synthetic.HarmonicHeave
     out = [
         Scenario("stable", "harmonic a = 0.5 m, Omega = 1.6 rad/s: below every instability zone",
                  H(amplitude_m=0.5, frequency_rad_s=1.6), 240.0, "stable",
@@ -65,10 +65,10 @@ def scenarios() -> dict[str, Scenario]:
                  H(amplitude_m=4.5, frequency_rad_s=1.5), 300.0, "supercritical_local_buckling",
                  {"kind": "harmonic", "amplitude_m": 4.5, "frequency_rad_s": 1.5}),
         Scenario("irregular_sea", "JONSWAP H_s = 6 m, T_p = 12 s through a heave RAO (T_n = 25 s)",
-                 seastate.IrregularHeave(hs_m=6.0, tp_s=12.0, seed=7), 420.0, "",
+                 synthetic.IrregularHeave(hs_m=6.0, tp_s=12.0, seed=7), 420.0, "",
                  {"kind": "irregular", "hs_m": 6.0, "tp_s": 12.0, "seed": 7}),
         Scenario("build_up", "0.5 m -> 3.0 m at 1.6 rad/s -> 4.5 m at 1.5 rad/s (holds 120 s, ramps 60 s)",
-                 seastate.build_up_scenario(hold_s=120.0, ramp_s=60.0), 600.0,
+                 synthetic.build_up_scenario(hold_s=120.0, ramp_s=60.0), 600.0,
                  "supercritical_local_buckling",
                  {"kind": "scenario", "scenario": "build_up", "hold_s": 120.0, "ramp_s": 60.0}),
     ]
@@ -116,7 +116,7 @@ def _suite_nodes(context, heave_only: bool, scenario: Scenario, rate_hz: float):
         notes.append("synthetic_heave node")
     except ImportError:
         nodes.append(_make_heave_publisher(context, scenario.source, rate_hz))
-        notes.append("heave from monitor/seastate.py through bags/generate.py's publisher "
+        notes.append("heave from monitor/synthetic.py through bags/generate.py's publisher "
                      "(riser_monitor.nodes.synthetic_heave not available)")
     if not heave_only:
         from riser_monitor.nodes.alarm import AlarmNode

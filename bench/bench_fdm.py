@@ -21,7 +21,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "riser_monitor"))
 
-from riser_monitor.physics import fdm  # noqa: E402
+from riser_monitor.physics.nonlinear import fdm  # noqa: E402
 from riser_monitor.physics.model.params import RiserParams  # noqa: E402
 
 

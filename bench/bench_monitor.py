@@ -174,7 +174,7 @@ def bench_simulator(sim_s: float) -> None:
     import numpy as np
     from riser_monitor.physics.nonlinear.fdm import RiserSimulator, compile_kernel
     from riser_monitor.physics.model.params import RiserParams
-    from riser_monitor.monitor.seastate import HarmonicHeave
+    from riser_monitor.monitor.synthetic import HarmonicHeave
 
     try:
         os.sched_setaffinity(0, {0})
@@ -213,7 +213,7 @@ def bench_simulator(sim_s: float) -> None:
 def bench_pipeline(data_s: float, map_path: str) -> None:
     import numpy as np
     from riser_monitor.physics.model.params import RiserParams
-    from riser_monitor.monitor.seastate import build_up_scenario
+    from riser_monitor.monitor.synthetic import build_up_scenario
     from riser_monitor.monitor.chain import MonitorConfig, MonitorPipeline
 
     src = build_up_scenario(hold_s=data_s / 5, ramp_s=data_s / 5, noise_std_m=0.05)

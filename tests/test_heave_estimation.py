@@ -8,7 +8,7 @@ import pytest
 
 from riser_monitor.monitor.heave import (DEFAULT_WINDOW_S, HeaveEstimatorConfig, HeaveWindow,
                                          estimate_window)
-from riser_monitor.monitor.seastate import HarmonicHeave, IrregularHeave
+from riser_monitor.monitor.synthetic import HarmonicHeave, IrregularHeave
 
 
 def _fill(window, t, h):

@@ -16,7 +16,7 @@ from riser_monitor.maps.store import MapMismatchError
 from riser_monitor.monitor.heave import HeaveEstimate, HeaveEstimatorConfig
 from riser_monitor.physics.model.params import RiserParams
 from riser_monitor.physics.model.regime import AlarmLevel, Regime
-from riser_monitor.monitor.seastate import HarmonicHeave
+from riser_monitor.monitor.synthetic import HarmonicHeave
 from riser_monitor.monitor.chain import MonitorConfig, MonitorPipeline
 
 PARAMS = RiserParams()
@@ -182,7 +182,7 @@ def test_a_long_dropout_holds_the_model_still_instead_of_inventing_heave(floquet
 
 
 def test_build_up_scenario_raises_the_alarm_step_by_step(floquet_map, critical):
-    from riser_monitor.monitor.seastate import build_up_scenario
+    from riser_monitor.monitor.synthetic import build_up_scenario
     pipe = MonitorPipeline(PARAMS, config(window_s=40.0), floquet_map=floquet_map,
                            critical_set_down_m=critical)
     src = build_up_scenario(hold_s=80.0, ramp_s=40.0, noise_std_m=0.05, seed=2)

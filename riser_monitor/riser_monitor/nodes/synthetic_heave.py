@@ -6,7 +6,7 @@ H_s, T_p, gamma through a 1-DOF heave RAO), ``scenario`` (``scenario:=build_up``
 parametric resonance -> super-critical local buckling, ``scenario_hold_s`` / ``scenario_ramp_s``).
 Publishes geometry_msgs/PointStamped (z = heave) or std_msgs/Float64 (``output_type``) at
 ``rate_hz`` with sensor-data QoS; time is the node clock, so ``use_sim_time:=true`` makes it
-follow /clock (t = 0 of the source at the first tick).  Numerics: monitor/seastate.py.
+follow /clock (t = 0 of the source at the first tick).  Numerics: monitor/synthetic.py.
 """
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ from geometry_msgs.msg import PointStamped
 from rclpy.node import Node
 from std_msgs.msg import Float64
 
-from ..monitor.seastate import SCENARIOS, make_source
+from ..monitor.synthetic import SCENARIOS, make_source
 from . import _common as c
 
 SOURCES = ("harmonic", "harmonic_noise", "irregular", "scenario")

@@ -1,4 +1,5 @@
-"""Synthetic platform heave: harmonic, harmonic + noise, irregular (JONSWAP) and scenarios.
+"""Synthetic platform heave: harmonic, harmonic + noise, irregular (JONSWAP) and scenarios
+(the sources of the synthetic_heave node, the demo, the sample bags and the tests).
 
 Heave ``h(t)`` is positive UP [m] (REP 103); the paper's harmonic heave (eq. 2) is
 ``h(t) = a sin(Omega t)`` in this convention.  Every source is a deterministic function of

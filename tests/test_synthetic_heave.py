@@ -1,4 +1,4 @@
-"""Synthetic heave sources (monitor/seastate.py): harmonic, noise, JONSWAP through an RAO, scenarios."""
+"""Synthetic heave sources (monitor/synthetic.py): harmonic, noise, JONSWAP through an RAO, scenarios."""
 from __future__ import annotations
 
 import math
@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from riser_monitor.monitor.seastate import (HarmonicHeave, IrregularHeave, ScenarioHeave,
+from riser_monitor.monitor.synthetic import (HarmonicHeave, IrregularHeave, ScenarioHeave,
                                             ScenarioKnot, build_up_scenario, heave_rao,
                                             jonswap_spectrum, make_source)
 
