@@ -28,6 +28,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..physics.model.spectra import heave_rao, jonswap_spectrum
+
 
 def _check_positive(obj, *names):
     for name in names:
@@ -82,33 +84,6 @@ class HarmonicHeave(HeaveSource):
     def heave_m(self, t_s):
         t = np.asarray(t_s, dtype=float)
         return self.mean_m + self.amplitude_m * np.sin(self.frequency_rad_s * t + self.phase_rad)
-
-
-def jonswap_spectrum(omega_rad_s, hs_m: float, tp_s: float, gamma: float = 3.3):
-    """JONSWAP wave-elevation spectrum S(omega) [m^2 s/rad], normalized to m0 = H_s^2 / 16.
-
-    S = alpha g^2 omega^-5 exp(-5/4 (omega_p/omega)^4) gamma^exp(-(omega-omega_p)^2 /
-    (2 sigma^2 omega_p^2)), sigma = 0.07 (omega <= omega_p) or 0.09; alpha fixed by the
-    normalization (computed numerically, so any gamma is exact).
-    """
-    om = np.asarray(omega_rad_s, dtype=float)
-    wp = 2.0 * math.pi / tp_s
-
-    def shape(w):
-        w = np.maximum(w, 1e-9)
-        sigma = np.where(w <= wp, 0.07, 0.09)
-        r = np.exp(-((w - wp) ** 2) / (2.0 * sigma**2 * wp**2))
-        return w**-5.0 * np.exp(-1.25 * (wp / w) ** 4) * gamma**r
-
-    grid = np.linspace(0.2 * wp, 8.0 * wp, 8001)
-    m0 = np.trapezoid(shape(grid), grid)
-    return (hs_m**2 / 16.0) * shape(om) / m0
-
-
-def heave_rao(omega_rad_s, natural_period_s: float, damping_ratio: float):
-    """|RAO| of a damped 1-DOF heave oscillator [m heave per m wave amplitude]."""
-    r = np.asarray(omega_rad_s, dtype=float) * natural_period_s / (2.0 * math.pi)
-    return 1.0 / np.sqrt((1.0 - r**2) ** 2 + (2.0 * damping_ratio * r) ** 2)
 
 
 @dataclass(frozen=True, kw_only=True)
