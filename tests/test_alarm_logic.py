@@ -110,16 +110,21 @@ def test_rise_goes_to_the_lowest_level_held_during_the_run():
     assert out.level == AlarmLevel.WARN and out.raw_level == AlarmLevel.WARN
 
 
-def test_stopped_heave_turns_stale_and_recovers_at_once():
-    logic = AlarmLogic(AlarmPolicy(stale_after_s=3.0), SIGMA_Y)
+def test_stopped_heave_turns_stale_and_recovers_after_fresh_updates():
+    logic = AlarmLogic(AlarmPolicy(stale_after_s=3.0, stale_exit_updates=3), SIGMA_Y)
     logic.on_estimate(estimate(0.0))
     logic.on_stability(stability(0.0))
     assert logic.update(0.0).level == AlarmLevel.OK
     assert logic.update(2.0).level == AlarmLevel.OK
     out = logic.update(4.0)
-    assert out.level == AlarmLevel.STALE and "no heave" in out.reason
-    logic.on_estimate(estimate(5.0))
-    assert logic.update(5.0).level == AlarmLevel.OK
+    assert out.level == AlarmLevel.STALE and "no heave for 4.0 s" in out.reason
+    # a late update with the old stamp does not make the heave look fresh (no flicker)
+    assert logic.update(0.0).level == AlarmLevel.STALE
+    levels = []
+    for t in (5.0, 6.0, 7.0):
+        logic.on_estimate(estimate(t))
+        levels.append(logic.update(t).level)
+    assert levels == [AlarmLevel.STALE, AlarmLevel.STALE, AlarmLevel.OK]
 
 
 def test_simulated_stress_is_remembered_for_the_stress_memory_only():

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from riser_monitor.monitor.heave import (DEFAULT_WINDOW_S, HeaveEstimatorConfig, HeaveWindow,
+from riser_monitor.monitor.heave import (DEFAULT_WINDOW_S, REJECT_REASONS, HeaveEstimatorConfig, HeaveWindow,
                                          estimate_window)
 from riser_monitor.monitor.synthetic import HarmonicHeave, IrregularHeave
 
@@ -68,7 +68,7 @@ def test_nan_inf_spikes_duplicates_and_out_of_order_are_counted_and_do_not_bias(
     t = np.arange(0.0, 60.0, 0.1)
     h = a * np.sin(om * t)
     w = HeaveWindow(cfg)
-    expected = dict(nonfinite=0, out_of_range=0, duplicate=0, out_of_order=0, spike=0)
+    expected = dict.fromkeys(REJECT_REASONS, 0)
     for i, (ti, hi) in enumerate(zip(t, h)):
         w.push(ti, hi)
         if i % 50 == 10:
@@ -79,11 +79,11 @@ def test_nan_inf_spikes_duplicates_and_out_of_order_are_counted_and_do_not_bias(
             w.push(ti, hi + 0.5)                  # duplicate stamp
             expected["duplicate"] += 1
         if i % 50 == 30:
-            w.push(ti - 5.0, hi)                  # stale, out of order
+            w.push(ti - 2.5, hi)                  # stale, out of order
             expected["out_of_order"] += 1
         if i % 50 == 40:
             w.push(ti + 0.05, 25.0 * (1 if i % 100 else -1))   # single-sample spike
-            expected["spike"] += 1
+            expected["rate"] += 1                 # ~25 m in 0.05 s: faster than any platform
         if i == 300:
             w.push(ti + 0.02, 1e6)                # impossible heave
             expected["out_of_range"] += 1

@@ -167,7 +167,9 @@ def test_suite_gives_the_paper_regime_and_alarm_level(ros, floquet_path, a, omeg
     assert st.map_fingerprint == PARAMS.fingerprint()
     assert st.static_margin_m == pytest.approx(st.critical_set_down_m - a, rel=0.05)
     assert states and len(states[-1].depth_m) == 101
-    assert states[-1].simulated_time_s > 0.9 * window_s
+    # the model is driven from the first valid estimate on (it waits for the heave's mean:
+    # 2 periods and min_coverage of the window), then follows the data clock
+    assert states[-1].simulated_time_s > 0.15 * window_s
 
 
 def test_suite_with_the_shipped_equilibrium_map_predicts_the_sub_critical_stress(ros,
@@ -303,7 +305,7 @@ def test_simulator_publishes_stress_coloured_markers(ros, floquet_path):
     markers = ros.collect(probe, MarkerArray, "riser/markers", qos=1)
     feed = HeaveFeeder(ros, input_node=nodes["heave_estimator"])
     feed.wait_matched(2)
-    feed.harmonic(1.0, 1.0, 0.0, 10.0, rate_hz=5.0)
+    feed.harmonic(1.0, 1.0, 0.0, 25.0, rate_hz=5.0)     # the model starts at the first valid mean
     assert ros.spin_until(lambda: markers, timeout_s=5.0)
     line = markers[-1].markers[0]
     assert line.type == Marker.LINE_STRIP and len(line.points) == len(line.colors) == 101

@@ -134,7 +134,7 @@ def test_bad_samples_survive_the_chain_and_are_counted(floquet_map, critical):
     by_reason = pipe.estimator.window.rejected_by_reason
     assert by_reason["nonfinite"] == 11
     assert by_reason["duplicate"] == 10
-    assert by_reason["spike"] == 8
+    assert by_reason["rate"] == 8                        # 40 m in 0.2 s: no platform moves so
     assert est.rejected_total == 29
     assert est.amplitude_m == pytest.approx(0.5, rel=1e-3)
     assert last(out, AlarmOutput).level == AlarmLevel.OK
@@ -164,8 +164,8 @@ def test_forward_lookahead_predicts_stress(floquet_map, critical):
     s = last(out, RiserStateSummary)
     assert pipe.simulator.look.source == "forward_run"
     assert math.isfinite(s.predicted_max_bending_stress_pa) and s.predicted_max_bending_stress_pa > 0
-    # the forward copy left the real-time model untouched
-    assert s.simulated_time_s == pytest.approx(s.stamp_s, abs=1e-9)
+    # the forward copy left the real-time model untouched (its data time is the newest state's)
+    assert pipe.simulator.sim_data_time_s == pytest.approx(s.stamp_s, abs=1e-9)
 
 
 def test_a_long_dropout_holds_the_model_still_instead_of_inventing_heave(floquet_map, critical):

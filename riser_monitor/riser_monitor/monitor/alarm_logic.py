@@ -27,6 +27,15 @@ slower) before it falls (to the highest level seen during that run).  STALE is e
 without hysteresis: its detection already waited ``stale_after_s``, and any judged level is
 more informative than STALE.  All times are data (message-stamp) times, so the logic is
 deterministic and replays identically offline.
+
+STALE is a state, not a flicker: it is entered at once (``stale_after_s`` after the newest
+ACCEPTED sample, on the data clock: the largest data time seen, so a late update carrying an
+old stamp cannot make the heave look fresh again), and left only after
+``stale_exit_updates`` consecutive judged (non-STALE) updates, all after a heave sample newer
+than the one that was last when STALE began (the first judgement after start-up needs one).  Its reason names the cause: no estimate yet, no
+heave for how long, rejected stamps, an input fault found on the ROS graph (``input_faults``:
+the wrong message type, two heave sources), or a not-yet-valid estimate.  A screening
+discontinuity (``HeaveEstimate.epoch``: a level step, a clock jump) re-bases the clock.
 """
 from __future__ import annotations
 
@@ -57,6 +66,7 @@ class AlarmPolicy:
     rise_hold_s: float = 0.0                # [s]
     fall_updates: int = 5                   # [-]
     fall_hold_s: float = 30.0               # [s]
+    stale_exit_updates: int = 3             # [-] judged updates on fresh heave needed to leave STALE
 
     def __post_init__(self):
         for name in ("warn_utilization", "alarm_utilization", "critical_utilization",
@@ -73,7 +83,7 @@ class AlarmPolicy:
                 raise ValueError(f"{name} must be a finite number >= 0, got {v!r}")
         if not 0.0 <= self.min_quality <= 1.0:
             raise ValueError(f"min_quality must lie in [0, 1], got {self.min_quality!r}")
-        for name in ("rise_updates", "fall_updates"):
+        for name in ("rise_updates", "fall_updates", "stale_exit_updates"):
             v = getattr(self, name)
             if not isinstance(v, int) or isinstance(v, bool) or v < 1:
                 raise ValueError(f"{name} must be an integer >= 1, got {v!r}")
@@ -115,13 +125,18 @@ class AlarmOutput:
 def judge(policy: AlarmPolicy, yield_stress_pa: float, now_s: float,
           estimate: HeaveEstimate | None, stability: StabilityResult | None,
           state: RiserStateSummary | None, simulated_stress_pa: float = math.nan,
-          last_heave_s: float = math.nan) -> Verdict:
+          last_heave_s: float = math.nan, input_faults: tuple = ()) -> Verdict:
     """The raw level for one update (policy in the module docstring)."""
+    if input_faults:
+        return Verdict(AlarmLevel.STALE, Regime.UNKNOWN, "; ".join(input_faults))
     if estimate is None:
         return Verdict(AlarmLevel.STALE, Regime.UNKNOWN, "no heave estimate yet")
     age = now_s - last_heave_s if math.isfinite(last_heave_s) else now_s - estimate.stamp_s
     if age > policy.stale_after_s:
-        return Verdict(AlarmLevel.STALE, Regime.UNKNOWN, f"no heave for {age:.1f} s")
+        why = f"no heave for {age:.1f} s"
+        if estimate.reason and "stamps:" in estimate.reason:
+            why += " (" + estimate.reason[estimate.reason.index("stamps:"):] + ")"
+        return Verdict(AlarmLevel.STALE, Regime.UNKNOWN, why)
     if not estimate.valid:
         why = estimate.reason or (f"{estimate.sample_count} samples in the window, quality "
                                   f"{estimate.quality:.2f}")
@@ -193,6 +208,13 @@ class AlarmLogic:
         self.stability: StabilityResult | None = None
         self.state: RiserStateSummary | None = None
         self.last_heave_s = math.nan
+        self.clock_s = -math.inf                    # data clock: largest data time seen
+        self.epoch = 0                              # screening discontinuities seen
+        self.input_faults: tuple = ()               # faults of the input found on the graph
+        self.notes: tuple = ()                      # appended to every reason (another suite...)
+        self._stale_heave_s = math.nan              # newest heave when STALE began
+        self._fresh_updates = 0                     # judged updates on fresh heave since STALE
+        self._judged = False                        # a level other than STALE was ever output
         self._stress = deque()                      # (stamp, max stress) of simulated states
         self.level = AlarmLevel.STALE
         self.level_since_s = math.nan
@@ -207,8 +229,15 @@ class AlarmLogic:
 
     def on_estimate(self, est: HeaveEstimate) -> None:
         self.estimate = est
+        if est.epoch != self.epoch and est.sample_count > 0 and math.isfinite(est.stamp_s):
+            # a screening discontinuity (clock jump): the data clock restarts at the new stamps
+            self.epoch = est.epoch
+            self.last_heave_s = est.stamp_s
+            self.clock_s = est.stamp_s
         if est.sample_count > 0:
             self.on_heave(est.stamp_s)
+        if math.isfinite(est.stamp_s) and math.isfinite(est.age_s):
+            self.clock_s = max(self.clock_s, est.stamp_s + est.age_s)
 
     def on_stability(self, st: StabilityResult) -> None:
         self.stability = st
@@ -227,16 +256,40 @@ class AlarmLogic:
     def update(self, now_s: float) -> AlarmOutput:
         """Judge the current inputs at data time ``now_s`` and apply the hysteresis."""
         p = self.policy
+        if math.isfinite(now_s):
+            self.clock_s = max(self.clock_s, now_s)
+        if math.isfinite(self.last_heave_s):
+            self.clock_s = max(self.clock_s, self.last_heave_s)
+        now_s = self.clock_s if math.isfinite(self.clock_s) else now_s
         verdict = judge(p, self.yield_stress_pa, now_s, self.estimate, self.stability, self.state,
-                        self.simulated_stress_pa(), self.last_heave_s)
+                        self.simulated_stress_pa(), self.last_heave_s, self.input_faults)
         self.last_verdict = verdict
         raw = verdict.level
+        stale_hold = ""
         if not math.isfinite(self.level_since_s):
             self.level_since_s = now_s
+        if raw != AlarmLevel.STALE and self.level != AlarmLevel.STALE:
+            self._judged = True
         if raw == self.level:
             self._pending = []
-        elif raw == AlarmLevel.STALE or self.level == AlarmLevel.STALE:
+            if raw == AlarmLevel.STALE:
+                self._fresh_updates = 0
+        elif raw == AlarmLevel.STALE:
             self._set(raw, now_s)
+            self._stale_heave_s = self.last_heave_s
+            self._fresh_updates = 0
+        elif self.level == AlarmLevel.STALE and not self._judged:
+            self._set(raw, now_s)          # the first judgement: nothing to be stale against
+        elif self.level == AlarmLevel.STALE:
+            # leave STALE only on heave newer than when it began, several updates in a row
+            fresh = not (self.last_heave_s <= self._stale_heave_s)
+            self._fresh_updates = self._fresh_updates + 1 if fresh else 0
+            if self._fresh_updates >= p.stale_exit_updates:
+                self._set(raw, now_s)
+            else:
+                stale_hold = (f"{verdict.reason} (raw {raw.name}, held at STALE until "
+                        f"{p.stale_exit_updates} updates on fresh heave: "
+                        f"{self._fresh_updates} so far)")
         else:
             rising = raw > self.level
             if self._pending and (self._pending[-1][1] > self.level) != rising:
@@ -255,9 +308,13 @@ class AlarmLogic:
             max_bending_stress_pa=verdict.max_bending_stress_pa,
             yield_stress_pa=self.yield_stress_pa, stress_utilization=verdict.stress_utilization,
             max_multiplier=verdict.max_multiplier, level_since_s=now_s - self.level_since_s,
-            reason=verdict.reason if raw == self.level else
-            f"{verdict.reason} (raw {raw.name}, held at {self.level.name} by hysteresis)",
+            reason=self._with_notes(stale_hold or (verdict.reason if raw == self.level else
+                                    f"{verdict.reason} (raw {raw.name}, held at "
+                                    f"{self.level.name} by hysteresis)")),
             raw_level=raw)
+
+    def _with_notes(self, reason: str) -> str:
+        return "; ".join((reason,) + tuple(self.notes)) if self.notes else reason
 
     def _set(self, level: AlarmLevel, now_s: float) -> None:
         if level != self.level:

@@ -63,13 +63,14 @@ class MonitorConfig:
     initial_amplitude: float = 1.0e-5   # [-] eta_hat of eq. (20): seed w = eta_hat L sin(pi z/L)
     stations: int = 101                 # [-] depth stations published in RiserState
     subtract_mean: bool = True          # [-] drive the model with heave minus the estimated mean
-    max_bridge_s: float = 30.0          # [s] longer sample gaps restart the heave buffer
+    max_bridge_s: float = 30.0          # [s] longer sample gaps hold the model (shorter: interpolated)
+    resume_ramp_s: float = 10.0         # [s] after a hold the drive ramps (raised cosine) to the heave
     lookahead: str = "auto"             # equilibrium map, forward run, auto (map else forward), none
     lookahead_horizon_s: float = 600.0  # [s] forward run length (prediction = peak of its 2nd half)
     lookahead_period_s: float = 60.0    # [s] data time between forward runs
 
     def __post_init__(self):
-        for name in ("estimate_period_s", "state_period_s", "max_bridge_s",
+        for name in ("estimate_period_s", "state_period_s", "max_bridge_s", "resume_ramp_s",
                      "lookahead_horizon_s", "lookahead_period_s", "initial_amplitude"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
@@ -241,8 +242,14 @@ class SimulatorStage:
         self.lookahead_mode = mode
         self._t0 = math.nan                # data time of simulated time 0
         self._tb: list = []                # buffered sample times (data time)
-        self._hb: list = []
+        self._hb: list = []                # buffered drive heave (mean removed, ramped) [m]
         self._mean_m = 0.0
+        self._mean_known = not config.subtract_mean
+        self._epoch = 0                    # screening discontinuities seen
+        self._held = False                 # the model is held; the next sample resumes it
+        self._ramp = (math.nan, 0.0)       # (data time the drive resumed, drive heave then)
+        self.waited_samples = 0            # samples not driven: no mean known yet
+        self.holds = 0                     # holds (gaps > max_bridge_s, discontinuities)
         self._next_state_s = -math.inf
         self._next_forward_s = -math.inf
         self.look = LookAhead()
@@ -252,30 +259,75 @@ class SimulatorStage:
     def sim_data_time_s(self) -> float:
         return self._t0 + self.sim.time_s if math.isfinite(self._t0) else -math.inf
 
-    def add_samples(self, samples) -> None:
+    @property
+    def epoch(self) -> int:
+        return self._epoch
+
+    @property
+    def waiting_for_mean(self) -> bool:
+        """The model is not driven until a valid estimate gave the heave's mean."""
+        return not self._mean_known
+
+    def _drive(self, t: float, h: float) -> float:
+        """Drive heave of a sample: mean removed; within ``resume_ramp_s`` after a resumption
+        blended from the held drive d0 by w = (1 - cos(pi (t - t_r) / T_ramp)) / 2."""
+        d = h - self._mean_m
+        t_r, d0 = self._ramp
+        ramp = self.config.resume_ramp_s
+        if math.isfinite(t_r) and t - t_r < ramp:
+            w = 0.5 * (1.0 - math.cos(math.pi * max(0.0, t - t_r) / ramp))
+            d = d0 + w * (d - d0)
+        return d
+
+    def hold(self) -> None:
+        """Simulate up to the last buffered sample, then hold the model still until the next
+        sample (its clock skips the hold; the drive then ramps from where it stopped)."""
+        if math.isfinite(self._t0):
+            self._advance_buffer()
+            self._held = True
+            self.holds += 1
+
+    def add_samples(self, samples, epoch: int = 0) -> None:
+        """Buffer accepted samples. ``epoch``: the screen's discontinuity count; a new one (a
+        level step, a clock jump) holds the model and forgets the mean (it waits for a new one)."""
+        if epoch != self._epoch:
+            self._epoch = epoch
+            self.hold()
+            if self.config.subtract_mean:
+                self._mean_known = False
         for t, h in samples:
+            if not self._mean_known:
+                self.waited_samples += 1
+                continue
             if not math.isfinite(self._t0):
                 self._t0 = t
                 self._tb, self._hb = [t], [h - self._mean_m]
                 continue
-            if t - self._tb[-1] > self.config.max_bridge_s:
-                # a long dropout: do not invent heave for it.  Simulate up to the last sample
-                # before the gap, then hold the model still across the gap (its clock skips it)
+            if self._held or t - self._tb[-1] > self.config.max_bridge_s:
+                # a dropout (or a hold): do not invent heave for it.  Simulate up to the last
+                # sample before it, hold the model still across it (its clock skips it), then
+                # ramp the drive from where it stopped to the measured heave (no step load)
                 self._advance_buffer()
+                d0 = self._hb[-1] if self._hb else 0.0
                 self._t0 += t - self.sim_data_time_s
-                self._tb, self._hb = [t], [h - self._mean_m]
+                self._held = False
+                self._ramp = (t, d0)
+                self._tb, self._hb = [t], [d0]
                 continue
             self._tb.append(t)
-            self._hb.append(h - self._mean_m)
+            self._hb.append(self._drive(t, h))
 
     def set_estimate(self, est: HeaveEstimate, a_m: float = math.nan,
                      omega_rad_s: float = math.nan) -> None:
         """A new estimate: its mean (subtracted from later samples) and the map look-ahead."""
-        if est.valid and self.config.subtract_mean and math.isfinite(est.mean_m):
+        if est.valid and self.config.subtract_mean and math.isfinite(est.mean_m) \
+                and est.epoch == self._epoch:
             self._mean_m = est.mean_m
+            self._mean_known = True
         if self.lookahead_mode == "map" and math.isfinite(a_m):
             self.look = look_ahead_from_map(self.equilibrium_map, omega_rad_s, a_m)
-        elif self.lookahead_mode == "forward" and est.valid and est.stamp_s >= self._next_forward_s:
+        elif self.lookahead_mode == "forward" and est.valid and math.isfinite(self._t0) \
+                and est.stamp_s >= self._next_forward_s:
             self._next_forward_s = est.stamp_s + self.config.lookahead_period_s
             self.look = self._forward_run(est)
 
@@ -398,8 +450,9 @@ class MonitorPipeline:
         accepted = self.estimator.push(t_s, h_m)
         if accepted:
             self.alarm.on_heave(accepted[-1][0])
-            if self.simulator is not None:
-                self.simulator.add_samples(accepted)
+        if self.simulator is not None and (accepted or
+                                           self.estimator.window.epoch != self.simulator.epoch):
+            self.simulator.add_samples(accepted, self.estimator.window.epoch)
         if self.simulator is not None and self.simulator.due():
             state = self.simulator.advance()
             if state is not None:

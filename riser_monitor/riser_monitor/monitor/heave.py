@@ -21,6 +21,7 @@ coverage and the quality figure.  Everything is deterministic (no clocks, no ran
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -48,6 +49,13 @@ class HeaveEstimatorConfig:
     spike_threshold: float = 6.0              # [-] robust z-score above which a sample is suspect
     max_spike_samples: int = 3                # [-] longest run of suspects still called a spike
     min_spike_reference: int = 20             # [-] accepted samples needed before spikes are tested
+    max_heave_rate_m_s: float = 15.0          # [m/s] fastest physical heave (5 m at 2.2 rad/s: 11 m/s)
+    max_heave_accel_m_s2: float = 30.0        # [m/s^2] largest physical heave acceleration (5 m at 2.2 rad/s: 24)
+    heave_noise_m: float = 0.25               # [m] sensor noise allowed on top of the rate/acceleration bounds
+    hampel_window: int = 32                   # [-] accepted samples of the local (Hampel) spike scale
+    hampel_threshold: float = 6.0             # [-] local robust z-score above which a sample is a spike
+    max_stamp_jump_s: float = 5.0             # [s] stamps further ahead are held until confirmed
+    clock_jump_samples: int = 5               # [-] consistent samples that confirm a clock jump
     gap_min_s: float = 1.5                    # [s] a spacing above max(gap_min_s, gap_factor * median dt) is a gap
     gap_factor: float = 5.0                   # [-]
     min_samples: int = 16                     # [-] fewer accepted samples: no estimate
@@ -58,13 +66,16 @@ class HeaveEstimatorConfig:
 
     def __post_init__(self) -> None:
         for name in ("window_s", "min_frequency_rad_s", "max_frequency_rad_s", "oversampling",
-                     "max_abs_heave_m", "spike_threshold", "gap_min_s", "gap_factor"):
+                     "max_abs_heave_m", "spike_threshold", "gap_min_s", "gap_factor",
+                     "max_heave_rate_m_s", "max_heave_accel_m_s2", "heave_noise_m",
+                     "hampel_threshold", "max_stamp_jump_s"):
             v = getattr(self, name)
             if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v) or v <= 0:
                 raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
         if self.max_frequency_rad_s <= self.min_frequency_rad_s:
             raise ValueError("max_frequency_rad_s must exceed min_frequency_rad_s")
-        for name in ("smoothing_bins", "max_spike_samples", "min_spike_reference", "min_samples"):
+        for name in ("smoothing_bins", "max_spike_samples", "min_spike_reference", "min_samples",
+                     "hampel_window", "clock_jump_samples"):
             v = getattr(self, name)
             if not isinstance(v, int) or isinstance(v, bool) or v < 1:
                 raise ValueError(f"{name} must be an integer >= 1, got {v!r}")
@@ -101,6 +112,9 @@ class HeaveEstimate:
     quality: float                    # 0..1
     valid: bool
     reason: str = ""                  # why not valid ("" when valid)
+    age_s: float = 0.0                # data time from the newest accepted sample to the estimate [s]
+    rejected_by_reason: tuple = ()    # ((reason, count since start), ...) of the screening
+    epoch: int = 0                    # screening discontinuities (level steps, clock jumps) so far
 
     def heave_at(self, t_s):
         """The harmonic fit evaluated at absolute time(s) ``t_s`` [m]."""
@@ -255,9 +269,27 @@ class HeaveWindow(SampleScreen):
     def estimate(self, now_s: float | None = None) -> HeaveEstimate:
         """Fit the window. With ``now_s`` (a clock ahead of the newest sample) the window
         is first slid to end at ``now_s``, so a sensor that stops drains the window."""
+        newest = self.newest_accepted_s
         if now_s is not None and math.isfinite(now_s):
             self._trim(max(now_s, self._newest_t))
         t, h = self.samples()
         est = estimate_window(t, h, self.config, rejected_count=len(self._rejected),
                               rejected_total=self.rejected_total)
-        return est
+        return self.annotate(est, now_s, newest)
+
+    def annotate(self, est: HeaveEstimate, now_s: float | None, newest_s: float) -> HeaveEstimate:
+        """The estimate with the screening's figures: age, rejections by reason, stamp faults
+        and the latest discontinuity in the reason."""
+        age = 0.0
+        if now_s is not None and math.isfinite(now_s) and math.isfinite(newest_s):
+            age = max(0.0, now_s - newest_s)
+        notes = [est.reason] if est.reason else []
+        stamp = self.stamp_note()
+        if stamp:
+            notes.append("stamps: " + stamp)
+        if self.discontinuities and est.sample_count and \
+                est.stamp_s - self.discontinuities[-1][0] < self.config.window_s and not est.valid:
+            t_d, why = self.discontinuities[-1]
+            notes.append(f"{why} at {t_d:.1f} s: re-estimating")
+        return dataclasses.replace(est, age_s=age, rejected_by_reason=self.rejected_counts(),
+                                   epoch=self.epoch, reason="; ".join(notes))

@@ -171,6 +171,7 @@ def declare_alarm_policy(node) -> AlarmPolicy:
         "rise_hold_s": "seconds a higher level must persist before the alarm rises [s]",
         "fall_updates": "updates a lower level must persist before the alarm falls [-]",
         "fall_hold_s": "seconds a lower level must persist before the alarm falls [s]",
+        "stale_exit_updates": "judged updates on fresh heave needed to leave STALE [-]",
     }
     kw = {}
     for f in dataclasses.fields(AlarmPolicy):
