@@ -21,6 +21,10 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <!-- dask / distributed (analysis seamaps, issue 11): pinned in requirements.txt. rosdistro's
+       rosdep/python.yaml has no python3-dask or python3-distributed key (checked 2026-12), so they
+       are not declared as rosdep keys here; Debian/Ubuntu ship them as python3-dask and
+       python3-distributed. -->
 
   <test_depend>python3-pytest</test_depend>
 
