@@ -57,6 +57,12 @@ class GridMap:
     params: RiserParams
     metadata: dict = field(default_factory=dict)   # str -> str | int | float
     units: dict = field(default_factory=dict)      # variable name -> unit string
+    #: netCDF names, units and long names of the two axes.  The fields ``omega_rad_s`` and
+    #: ``amplitude_m`` hold the first and second axis whatever they are: a random-sea map
+    #: (``sea_maps``) stores significant heave height and peak period under ("hs", "tp").
+    axes: tuple = ("omega", "amplitude")
+    axis_units: tuple = ("rad/s", "m")
+    axis_long_names: tuple = ("platform heave frequency Omega", "platform heave amplitude a")
 
     def __post_init__(self):
         self.omega_rad_s = np.asarray(self.omega_rad_s, dtype=float)
@@ -87,24 +93,22 @@ class GridMap:
             nc.fingerprint = self.fingerprint
             nc.created_utc = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
             nc.conventions = ("heave h positive up; T_e = W_a (f L - z) + k h(t) g(z); "
-                              "variables indexed [omega, amplitude]")
+                              f"variables indexed [{self.axes[0]}, {self.axes[1]}]")
+            nc.axes = " ".join(self.axes)
             for key, value in self.params.as_dict().items():
                 setattr(nc, f"param_{key}", _attr(value))
             for key, value in self.metadata.items():
                 setattr(nc, f"meta_{key}", _attr(value))
-            nc.createDimension("omega", self.omega_rad_s.size)
-            nc.createDimension("amplitude", self.amplitude_m.size)
-            v = nc.createVariable("omega", "d", ("omega",))
-            v[:] = self.omega_rad_s
-            v.units = "rad/s"
-            v.long_name = "platform heave frequency Omega"
-            v = nc.createVariable("amplitude", "d", ("amplitude",))
-            v[:] = self.amplitude_m
-            v.units = "m"
-            v.long_name = "platform heave amplitude a"
+            for axis, values, unit, long_name in zip(self.axes, (self.omega_rad_s, self.amplitude_m),
+                                                     self.axis_units, self.axis_long_names):
+                nc.createDimension(axis, values.size)
+                v = nc.createVariable(axis, "d", (axis,))
+                v[:] = values
+                v.units = unit
+                v.long_name = long_name
             for name, arr in self.variables.items():
                 dtype = "i" if arr.dtype.kind in "bi" else "d"
-                var = nc.createVariable(name, dtype, ("omega", "amplitude"))
+                var = nc.createVariable(name, dtype, tuple(self.axes))
                 var[:, :] = arr.astype(np.int32 if dtype == "i" else float)
                 var.units = self.units.get(name, "1")
         os.replace(tmp, path)
@@ -137,16 +141,26 @@ class GridMap:
                     if isinstance(value, (np.ndarray, np.generic)):
                         value = np.asarray(value).ravel()[0].item()
                     metadata[key[5:]] = value
+            axes = tuple(str(attrs.get("axes", "omega amplitude")).split())
+            if len(axes) != 2 or any(a not in nc.variables for a in axes):
+                raise ValueError(f"{path}: axes {axes!r} are not two coordinate variables of the file")
+
+            def _text_attr(var, key, default):
+                u = var._attributes.get(key, default)
+                return u.decode() if isinstance(u, bytes) else str(u)
+
             variables, units = {}, {}
             for name, var in nc.variables.items():
-                if name in ("omega", "amplitude"):
+                if name in axes:
                     continue
                 variables[name] = np.array(var[:])
                 u = var._attributes.get("units", b"1")
                 units[name] = u.decode() if isinstance(u, bytes) else str(u)
-            grid = cls(kind=attrs["kind"], omega_rad_s=np.array(nc.variables["omega"][:]),
-                       amplitude_m=np.array(nc.variables["amplitude"][:]), variables=variables,
-                       params=params, metadata=metadata, units=units)
+            grid = cls(kind=attrs["kind"], omega_rad_s=np.array(nc.variables[axes[0]][:]),
+                       amplitude_m=np.array(nc.variables[axes[1]][:]), variables=variables,
+                       params=params, metadata=metadata, units=units, axes=axes,
+                       axis_units=tuple(_text_attr(nc.variables[a], "units", "1") for a in axes),
+                       axis_long_names=tuple(_text_attr(nc.variables[a], "long_name", a) for a in axes))
         if grid.fingerprint != attrs["fingerprint"]:
             raise ValueError(f"{path}: stored fingerprint does not match its stored parameters "
                              "(file edited or corrupted)")
