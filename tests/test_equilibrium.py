@@ -100,3 +100,63 @@ def test_bad_input_is_refused():
         dynamic_equilibrium(P, 1.0, -1.0)
     with pytest.raises(ValueError, match="window"):
         dynamic_equilibrium(P, 1.0, 1.0, max_duration_s=10.0)
+
+
+# ---- settling detection (issue 12): never stop on a transient -----------------------------
+# References: long direct runs (>= 5 growth times, 6000 s) of RiserSimulator at S = 200, max
+# over the last 3 windows; reproduce with the command in docs/physics-nonlinear.md section 6.
+LONG_RUN_LIMIT_CYCLES_S200 = [
+    # (A1, Omega [rad/s], a [m], max |w| [m] of the long run)
+    (6750.0, 1.3722, 1.04, 0.093281),    # 5th tongue, |mu| = 1.020 (growth time 231 s)
+    (13500.0, 1.6473, 1.57, 0.097601),   # 6th tongue, |mu| = 1.020 (196 s)
+    (27000.0, 1.9227, 2.33, 0.107284),   # 7th tongue, |mu| = 1.021 (160 s)
+]
+
+
+def test_undamped_first_tongue_reaches_the_long_run_limit_cycle_not_the_transient():
+    """Issue 12: A1 = 0, a = 1 m, first tongue, S = 200.  The envelope decays from the
+    initial 20 m, turns near 736 s (where the old block test stopped at 0.24 m) and grows to
+    the limit cycle; the reported equilibrium must equal a direct 6000 s run within 2 %."""
+    from riser_monitor.physics.nonlinear.equilibrium import window_length_s
+    from riser_monitor.physics.nonlinear.fdm import RiserSimulator
+    p = P.replace(a1=0.0)
+    om, a = 0.2732, 1.0
+    r = dynamic_equilibrium(p, om, a, segments=200)
+    sim = RiserSimulator(p, 200)
+    win, _ = window_length_s(om)
+    peaks = []
+    while sim.time_s < 6000.0:
+        sim.reset_peaks()
+        sim.advance(win, lambda t: a * np.sin(om * t))
+        peaks.append(sim.peak_deflection_m)
+    ref = max(peaks[-3:])
+    assert ref == pytest.approx(0.4555, rel=0.005)       # the issue's independent figure 0.456 m
+    assert r.settled and r.max_deflection_m == pytest.approx(ref, rel=0.02)
+    assert r.simulated_s > 1500.0                         # the turn of the envelope is not an equilibrium
+    assert r.slow_time_s == pytest.approx(182.0, rel=0.02)  # 1 / (ln|mu| Omega / 2 pi), |mu| = 1.135
+
+
+@pytest.mark.parametrize("a1, omega, amp, ref", LONG_RUN_LIMIT_CYCLES_S200)
+def test_lightly_damped_tongues_settle_on_the_long_run_limit_cycle(a1, omega, amp, ref):
+    """Near the tongue boundaries (|mu| ~ 1.02, growth times 160-230 s) of the three Fig. 2
+    dampings: the equilibrium equals the long direct run within 2 %."""
+    r = dynamic_equilibrium(P.replace(a1=a1), omega, amp, segments=200)
+    assert r.settled and not r.decayed
+    assert r.max_deflection_m == pytest.approx(ref, rel=0.02)
+    assert r.settling_span_s >= 2.0 * r.slow_time_s
+
+
+def test_envelope_block_test_rejects_turns_and_drifts_and_accepts_a_scattered_stationary_train():
+    from riser_monitor.physics.nonlinear.equilibrium import envelope_settled
+    t = np.arange(40.0)
+    turn = 0.3 + 0.2 * ((t - 20.0) / 20.0) ** 2            # decay, then growth again
+    drift = 0.3 * (1.0 + 0.002 * t)                        # 0.2 % per window
+    flat = np.full(40, 0.3)
+    rng = np.random.default_rng(1)
+    train = 4.0 * (1.0 + 0.3 * rng.standard_normal(40))    # sub-critical pulse train scatter
+    kw = dict(window_s=60.0, span_s=1800.0, rtol=0.01)     # 3 blocks of 10 windows
+    assert not envelope_settled(turn, **kw)[0]
+    assert not envelope_settled(drift, **kw)[0]
+    assert envelope_settled(flat, **kw)[0]
+    assert envelope_settled(train, **kw)[0]
+    assert not envelope_settled(flat[:30], **kw)[0]        # span not yet covered (first window excluded)

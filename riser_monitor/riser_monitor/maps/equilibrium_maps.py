@@ -108,7 +108,9 @@ def equilibrium_map(params: RiserParams, omega_grid=PAPER_OMEGA_GRID, amplitude_
     wall = time.perf_counter() - t0
     return GridMap(kind="equilibrium", omega_rad_s=om, amplitude_m=am, variables=data, params=params,
                    metadata={"segments": int(segments), "scheme": "verlet", "max_duration_s": float(max_duration_s),
-                             "initial_amplitude_eta": 0.01, "wall_s": float(wall), "cpu_s": float(cpu),
+                             "initial_amplitude_eta": 0.01,
+                             "settling": "block means of window maxima flat to 1 % over 2 T_slow "
+                                         "(Floquet growth time, lowest mode period; issue 12)", "wall_s": float(wall), "cpu_s": float(cpu),
                              "workers": int(workers),
                              "heave": "h = a sin(Omega t), positive up"},
                    units=dict(VARIABLES))

@@ -218,17 +218,23 @@ def _half_period_multipliers(w2, G, eps, omega, n_steps, rk_abar, rk_b, rk_bbar,
     return out, lams
 
 
-def hill_max_multipliers(w2, G, eps, omega, n_steps):
+#: The same kernel compiled without threads: for single points inside worker processes (a
+#: forked child must not touch numba's thread pool, which is not fork-safe).
+_half_period_multipliers_serial = njit(cache=True)(_half_period_multipliers.py_func)
+
+
+def hill_max_multipliers(w2, G, eps, omega, n_steps, parallel: bool = True):
     """Fast kernel entry: max |mu| of p'' + (diag(w2) + eps cos(Omega s) G) p = 0 per eps.
 
-    ``n_steps``: RK8 steps over the half period, one integer or one per eps.
+    ``n_steps``: RK8 steps over the half period, one integer or one per eps.  ``parallel``:
+    amplitudes in parallel threads (maps) or in this thread (single points, worker processes).
     """
     w2 = np.ascontiguousarray(w2, dtype=float)
     G = np.ascontiguousarray(G, dtype=float)
     eps = np.ascontiguousarray(np.atleast_1d(eps), dtype=float)
     steps = np.ascontiguousarray(np.broadcast_to(np.asarray(n_steps, dtype=np.int64), eps.shape))
-    return _half_period_multipliers(w2, G, eps, float(omega), steps, _RK_ABAR, _RK_B,
-                                    _RK_BBAR, _RK_C)
+    kernel = _half_period_multipliers if parallel else _half_period_multipliers_serial
+    return kernel(w2, G, eps, float(omega), steps, _RK_ABAR, _RK_B, _RK_BBAR, _RK_C)
 
 
 def warm_up() -> float:
@@ -272,8 +278,10 @@ def reference_monodromy(params: RiserParams, omega_rad_s: float, amplitude_m: fl
 
 def max_multiplier(params: RiserParams, omega_rad_s: float, amplitude_m: float,
                    n_modes: int | None = None, method: str = "fast",
-                   system: HillSystem | None = None) -> FloquetResult:
-    """Largest Floquet multiplier |mu| of eq. (9) for heave a sin(Omega t)."""
+                   system: HillSystem | None = None, parallel: bool = True) -> FloquetResult:
+    """Largest Floquet multiplier |mu| of eq. (9) for heave a sin(Omega t).
+
+    ``parallel=False`` keeps the fast kernel in the calling thread (worker processes)."""
     n_modes = DEFAULT_N_MODES if n_modes is None else n_modes
     if not (math.isfinite(omega_rad_s) and omega_rad_s > 0):
         raise ValueError(f"omega_rad_s must be finite and > 0, got {omega_rad_s!r}")
@@ -287,7 +295,7 @@ def max_multiplier(params: RiserParams, omega_rad_s: float, amplitude_m: float,
         w2 = sys_.omega_n**2 - 0.25 * sys_.damping_per_s**2
         steps = sys_.steps_per_half_period(omega_rad_s, amplitude_m, G)
         best, lam = hill_max_multipliers(w2, G, np.array([sys_.eps_per_m * amplitude_m]),
-                                         omega_rad_s, steps)
+                                         omega_rad_s, steps, parallel=parallel)
         mults = _multipliers_from_lambda(lam[0], factor)
         mmax = float(best[0] * factor)
     elif method == "reference":

@@ -7,24 +7,44 @@ maximum deflection along the riser and where, maximum bending stress sigma_b = E
 (eq. 21) and its utilisation against the yield stress, dominant response frequency, modal
 content, and the regime (``classify``).
 
-Settling detection.  A window is a whole, even number of heave periods, at least 60 s.
-For every window the simulator's running maxima are reset, so P_k = max over the window and
-over the riser of |w|.  The run stops
+Settling detection (issue 12: it must not stop on a transient).  A window is a whole, even
+number of heave periods, at least 60 s.  For every window the simulator's running maxima are
+reset, so P_k = max over the window and over the riser of |w|.  The slowest time scale of the
+approach to the dynamic equilibrium is
 
-* as *decayed* when P_k < ``decay_tol_m`` and P_k < P_{k-1} (stable straight riser), or
-* as *settled* when at least ``min_duration_s`` has passed and the mean of the last
-  ``tail_windows`` window maxima differs from the mean of the ``tail_windows`` before by less
-  than ``settle_rtol`` (a block mean, so that an irregular pulse train, whose window maxima
-  scatter, still settles), or
-* at ``max_duration_s`` with ``settled = False`` (slow growth or decay near a stability
-  boundary); if the envelope is then still falling (block mean down by more than 1 % and the
-  last window the smallest of the last 2 x ``tail_windows``) the regime is *stable*.
+    T_slow = max(2 pi / omega_1,  tau),   tau = 1 / |ln|mu| Omega / (2 pi)|,
+
+with omega_1 the lowest natural frequency and mu the largest Floquet multiplier of the
+straight riser (``floquet.max_multiplier``, eq. 16): near a limit cycle that grows out of the
+straight riser the envelope approaches its limit like exp(-t / tau) (Landau equation
+dA/dt = sigma A - beta A^2 relaxes at the rate sigma).  Where the riser is statically
+unstable at maximum set-down (local buckling) the modal multiplier is not converged (docs,
+physics-stability section 5) and does not describe the pulse train: there tau is replaced by
+the heave period.  The *settling span* is ``span_time_constants`` x T_slow (at least
+``min_span_s``).  The last windows covering the span are split into ``blocks`` equal blocks
+of whole windows (at least 2 each); the run is
+
+* *settled* when the block means of P_k agree within the tolerance
+  max(``settle_rtol``, z s_w sqrt(2 / n_b)) of the largest (s_w: pooled within-block relative
+  standard deviation of P_k, n_b windows per block, z = ``noise_z``: an irregular pulse train
+  settles in the statistical sense; a regular envelope (s_w ~ 0) must be flat to
+  ``settle_rtol``).  For an exponential approach a span of 2 tau flat to 1 % leaves the
+  envelope within 1.2 % of its limit.  A drift always shows as a spread of the block means
+  larger than the within-block scatter, and a turning envelope (decay of the initial shape,
+  then growth, the case of issue 12) as a middle block off the outer two;
+* *decayed* when P_k < ``decay_tol_m`` and P_k < P_{k-1}, and the Floquet multiplier does not
+  say the straight riser is unstable (a growing mode may still be hidden below the tolerance);
+* at ``max_duration_s`` with ``settled = False`` otherwise (slow growth or decay near a
+  stability boundary); if the envelope is then still falling (block mean down by more than
+  1 % and the last window the smallest of the last 2 x ``tail_windows``) the regime is
+  *stable*.
 
 The equilibrium values are maxima over the last ``tail_windows`` windows (the initial
 20 m deflection of eq. 20 never enters them).
 """
 from __future__ import annotations
 
+import functools
 import math
 import sys
 from dataclasses import dataclass, field
@@ -36,6 +56,7 @@ from .classify import RegimeCriteria, buckling_check, classify_regime, silent_fr
 from .fdm import DEFAULT_INITIAL_AMPLITUDE, VALIDITY_SLOPE_SQUARED, Discretization, RiserSimulator
 from ..model.params import RiserParams
 from ..model.regime import Regime
+from ..linear import floquet
 
 DEFAULT_MAX_DURATION_S = 3000.0
 DEFAULT_MODES = 20
@@ -67,6 +88,9 @@ class EquilibriumResult:
     window_s: float
     window_peaks_m: np.ndarray          # P_k for every window
     silent_fraction_09: float           # share of "silent" time at z = 0.9 L (sub/super-critical)
+    slow_time_s: float                  # T_slow of the settling test [s] (module docstring)
+    settling_span_s: float              # span over which the envelope had to be flat [s]
+    floquet_multiplier: float           # max |mu| of the straight riser (default N) [-]
     compression_zone_work_share: float  # share of the tension-fluctuation work done where T_e < 0 at set-down
     bottom_tension_min_n: float         # T_0(L) + min T_d(L, t) over the cycle [N]
     statically_unstable_at_set_down: bool
@@ -100,6 +124,8 @@ class EquilibriumResult:
             "max_slope_squared_equilibrium": self.max_slope_squared_equilibrium,
             "settled": self.settled, "decayed": self.decayed, "simulated_s": self.simulated_s,
             "silent_fraction_09": self.silent_fraction_09,
+            "slow_time_s": self.slow_time_s, "settling_span_s": self.settling_span_s,
+            "floquet_multiplier": self.floquet_multiplier,
             "compression_zone_work_share": self.compression_zone_work_share,
             "bottom_tension_min_n": self.bottom_tension_min_n,
             "statically_unstable_at_set_down": self.statically_unstable_at_set_down,
@@ -137,10 +163,83 @@ def window_length_s(omega_rad_s: float) -> tuple[float, int]:
     return n * period, n
 
 
+@functools.lru_cache(maxsize=16)
+def _hill_system(params: RiserParams) -> "floquet.HillSystem":
+    return floquet.HillSystem(params)
+
+
+@dataclass(frozen=True)
+class SlowTimeScale:
+    """Slowest time scale of the approach to the dynamic equilibrium (module docstring)."""
+
+    lowest_mode_period_s: float          # 2 pi / omega_1 [s]
+    floquet_multiplier: float            # max |mu| of the straight riser [-]
+    growth_time_s: float                 # 1 / |ln|mu| Omega / 2 pi| [s] (inf at |mu| = 1)
+    statically_unstable_at_set_down: bool
+    slow_time_s: float                   # T_slow [s]
+
+
+def slow_time_scale(params: RiserParams, omega_rad_s: float, amplitude_m: float,
+                    statically_unstable_at_set_down: bool) -> SlowTimeScale:
+    """T_slow = max(2 pi / omega_1, tau), tau from the Floquet multiplier of eq. (16); the heave
+    period replaces tau where the riser buckles statically at set-down (module docstring)."""
+    hs = _hill_system(params)
+    mu = floquet.max_multiplier(params, omega_rad_s, amplitude_m, system=hs,
+                                parallel=False).max_multiplier
+    period = 2.0 * math.pi / omega_rad_s
+    rate = abs(math.log(mu)) / period if (math.isfinite(mu) and mu > 0) else math.inf
+    tau = 1.0 / rate if rate > 0 else math.inf
+    t1 = 2.0 * math.pi / float(hs.omega_n[0])
+    slow = max(t1, period if statically_unstable_at_set_down else tau)
+    return SlowTimeScale(lowest_mode_period_s=t1, floquet_multiplier=float(mu), growth_time_s=tau,
+                         statically_unstable_at_set_down=bool(statically_unstable_at_set_down),
+                         slow_time_s=slow)
+
+
+def envelope_settled(peaks, window_s: float, span_s: float, *, rtol: float, blocks: int = 3,
+                     noise_z: float = 2.0) -> tuple[bool, float, float]:
+    """Block test of the window maxima P_k over the last ``span_s`` (module docstring).
+
+    Returns (settled, spread, tolerance): spread = (max - min) / max of the block means.
+    Not settled while fewer windows than the span needs have been run.
+    """
+    if not math.isfinite(span_s):
+        return False, math.inf, rtol
+    per_block = max(2, int(math.ceil(span_s / (blocks * window_s) - 1e-9)))
+    need = per_block * blocks
+    if len(peaks) < need + 1:            # the first window holds the initial shape (eq. 20)
+        return False, math.inf, rtol
+    seq = np.asarray(peaks[-need:], dtype=float)
+    tail = seq.reshape(blocks, per_block)
+    means = tail.mean(axis=1)
+    top = float(means.max())
+    if top <= 0.0:
+        return False, math.inf, rtol
+    spread = float(means.max() - means.min()) / top
+    tol = rtol
+    if irregular_sequence(seq):
+        within = math.sqrt(float(np.mean(tail.var(axis=1, ddof=1)))) / top
+        tol = max(rtol, noise_z * within * math.sqrt(2.0 / per_block))
+    return spread <= tol, spread, tol
+
+
+def irregular_sequence(values, min_turning_share: float = 0.4) -> bool:
+    """True if the sequence turns (local max or min) at >= ``min_turning_share`` of its inner
+    points: scatter (an i.i.d. sequence turns at 2/3 of them), not a transient (a decay, a
+    growth or one turn of the envelope turns at most once)."""
+    d = np.diff(np.asarray(values, dtype=float))
+    if d.size < 3:
+        return False
+    turns = int(np.sum(d[:-1] * d[1:] < 0.0))
+    return turns >= min_turning_share * (d.size - 1)
+
+
 def dynamic_equilibrium(params: RiserParams, omega_rad_s: float, amplitude_m: float,
                         segments: int = 400, max_duration_s: float = DEFAULT_MAX_DURATION_S,
                         progress: bool = False, *, min_duration_s: float = 300.0,
-                        settle_rtol: float = 0.05, tail_windows: int = 3,
+                        settle_rtol: float = 0.01, tail_windows: int = 3,
+                        span_time_constants: float = 2.0, min_span_s: float = 300.0,
+                        noise_z: float = 2.0, settle_blocks: int = 3,
                         n_modes: int = DEFAULT_MODES, criteria: RegimeCriteria = RegimeCriteria(),
                         scheme: str = "verlet", cfl: float = 0.5,
                         initial_amplitude: float = DEFAULT_INITIAL_AMPLITUDE) -> EquilibriumResult:
@@ -155,7 +254,14 @@ def dynamic_equilibrium(params: RiserParams, omega_rad_s: float, amplitude_m: fl
         raise ValueError(f"amplitude_m must be >= 0, got {amplitude_m!r}")
     if tail_windows < 1:
         raise ValueError(f"tail_windows must be >= 1, got {tail_windows!r}")
+    if not (span_time_constants > 0 and settle_rtol > 0 and settle_blocks >= 2):
+        raise ValueError("span_time_constants and settle_rtol must be > 0, settle_blocks >= 2")
     sim = RiserSimulator(params, segments, scheme=scheme, cfl=cfl, initial_amplitude=initial_amplitude)
+    bc = buckling_check(params, float(omega_rad_s), float(amplitude_m), segments)
+    ts_slow = slow_time_scale(params, float(omega_rad_s), float(amplitude_m),
+                              bc.statically_unstable_at_set_down)
+    span = max(min_span_s, span_time_constants * ts_slow.slow_time_s)
+    floquet_unstable = ts_slow.floquet_multiplier > 1.0 + floquet.STABILITY_TOLERANCE
     L = params.length_m
     window, _ = window_length_s(omega_rad_s)
     if max_duration_s < window:
@@ -191,13 +297,14 @@ def dynamic_equilibrium(params: RiserParams, omega_rad_s: float, amplitude_m: fl
         if progress:
             print(f"\requilibrium Omega={om:.3f} rad/s a={a:.2f} m: t={sim.time_s:7.0f} s "
                   f"window max |w|={peaks[-1]:.4g} m", end="", file=sys.stderr, flush=True)
-        if k >= 1 and peaks[-1] < criteria.decay_tol_m and peaks[-1] < peaks[-2]:
+        if (k >= 1 and peaks[-1] < criteria.decay_tol_m and peaks[-1] < peaks[-2]
+                and not floquet_unstable):
             decayed = True
             break
-        if (sim.time_s >= min_duration_s and len(peaks) >= 2 * tail_windows + 1):
-            A = float(np.mean(peaks[-tail_windows:]))
-            B = float(np.mean(peaks[-2 * tail_windows:-tail_windows]))
-            if abs(A - B) <= settle_rtol * max(A, B) and A >= criteria.decay_tol_m:
+        if sim.time_s >= min_duration_s and peaks[-1] >= criteria.decay_tol_m:
+            ok, _spread, _tol = envelope_settled(peaks, window, span, rtol=settle_rtol,
+                                                 blocks=settle_blocks, noise_z=noise_z)
+            if ok:
                 settled = True
                 break
     if progress:
@@ -228,7 +335,6 @@ def dynamic_equilibrium(params: RiserParams, omega_rad_s: float, amplitude_m: fl
     dom_mode = int(np.argmax(modal)) + 1 if total > 0 and not decayed else 0
     fdom = float("nan") if decayed else dominant_frequency(ts, wd[:, 0])
     sf = silent_fraction(wd[:, 1], vd[:, 1], criteria.silent_radius)
-    bc = buckling_check(params, om, a, segments)
     wk = np.sum(np.array(work[-tail:]), axis=0) * sim.disc.dz_m       # J per half-node segment
     zone = bc.compression_zone_mask(sim.disc.z_half_m)
     w_tot = float(np.sum(wk))
@@ -252,6 +358,8 @@ def dynamic_equilibrium(params: RiserParams, omega_rad_s: float, amplitude_m: fl
         max_slope_squared_equilibrium=slope_eq,
         settled=bool(settled or decayed), decayed=bool(decayed), simulated_s=float(sim.time_s),
         window_s=float(window), window_peaks_m=np.array(peaks), silent_fraction_09=sf,
+        slow_time_s=float(ts_slow.slow_time_s), settling_span_s=float(span),
+        floquet_multiplier=float(ts_slow.floquet_multiplier),
         compression_zone_work_share=bed_share, tension_work_j=wk,
         bottom_tension_min_n=float(params.static_tension_n(sim.disc.z_half_m[-1]) + td_min)
         if math.isfinite(td_min) else bc.bottom_tension_min_n,
