@@ -74,6 +74,11 @@ def heave_estimate_to_msg(est: HeaveEstimate, frame_id: str = "") -> HeaveEstima
     m.gap_s = float(est.gap_s)
     m.quality = float(est.quality)
     m.valid = bool(est.valid)
+    m.age_s = float(est.age_s)
+    m.epoch = _u32(est.epoch)
+    m.reason = str(est.reason)
+    m.rejected_reasons = [str(k) for k, _ in est.rejected_by_reason]
+    m.rejected_counts = [_u32(v) for _, v in est.rejected_by_reason]
     return m
 
 
@@ -90,7 +95,9 @@ def msg_to_heave_estimate(m: HeaveEstimateMsg) -> HeaveEstimate:
         rejected_total=int(m.rejected_total), sample_rate_hz=m.sample_rate_hz, gap_s=m.gap_s,
         coverage=1.0 if m.valid else 0.0,
         harmonic_fraction=harmonic_share(m.amplitude_m, m.significant_amplitude_m),
-        quality=m.quality, valid=bool(m.valid))
+        quality=m.quality, valid=bool(m.valid), reason=m.reason, age_s=m.age_s,
+        rejected_by_reason=tuple(zip(m.rejected_reasons, (int(v) for v in m.rejected_counts))),
+        epoch=int(m.epoch))
 
 
 # ---- StabilityAssessment ----------------------------------------------------------------

@@ -23,3 +23,10 @@ float64 sample_rate_hz        # median sample rate in the window [Hz]
 float64 gap_s                 # longest gap between accepted samples in the window [s]
 float64 quality               # 0..1, 1 = clean harmonic record filling the window
 bool valid                    # true when the estimate may be used (enough data, quality above threshold)
+
+# Screening of the samples (riser_monitor/monitor/screening.py; docs/faults.md)
+float64 age_s                 # data time from the newest accepted sample to this estimate [s]; > 0: samples stopped
+uint32 epoch                  # screening discontinuities so far (level steps, clock jumps): the window restarted
+string reason                 # why not valid, stamp faults, the latest discontinuity ("" when valid and clean)
+string[] rejected_reasons     # screening reasons (nonfinite, rate, spike, duplicate, ...), parallel to rejected_counts
+uint32[] rejected_counts      # samples rejected since start for each of rejected_reasons

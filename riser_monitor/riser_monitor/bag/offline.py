@@ -176,7 +176,7 @@ class OutputEncoder:
             if isinstance(v, enum.Enum):
                 v = int(v.value)
             elif isinstance(v, np.ndarray):
-                v = np.ascontiguousarray(v, dtype=np.float64)
+                v = np.ascontiguousarray(v, dtype=np.float64 if v.dtype.kind == "f" else v.dtype)
             elif isinstance(v, (np.floating,)):
                 v = float(v)
             elif isinstance(v, (np.integer,)):

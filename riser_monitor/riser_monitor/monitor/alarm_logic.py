@@ -313,6 +313,18 @@ class AlarmLogic:
                                     f"{self.level.name} by hysteresis)")),
             raw_level=raw)
 
+    def waiting(self, stamp_s: float) -> AlarmOutput:
+        """STALE before any heave estimate (the data clock is not started by this)."""
+        verdict = judge(self.policy, self.yield_stress_pa, stamp_s, None, None, None,
+                        input_faults=self.input_faults)
+        nan = math.nan
+        return AlarmOutput(stamp_s=stamp_s, level=AlarmLevel.STALE, regime=Regime.UNKNOWN,
+                           regime_label=Regime.UNKNOWN.label, amplitude_m=nan,
+                           frequency_rad_s=nan, max_bending_stress_pa=nan,
+                           yield_stress_pa=self.yield_stress_pa, stress_utilization=nan,
+                           max_multiplier=nan, level_since_s=0.0,
+                           reason=self._with_notes(verdict.reason), raw_level=AlarmLevel.STALE)
+
     def _with_notes(self, reason: str) -> str:
         return "; ".join((reason,) + tuple(self.notes)) if self.notes else reason
 

@@ -94,6 +94,7 @@ def load_floquet(params: RiserParams, path: str = "") -> tuple[GridMap, str]:
     """The Floquet map for ``params`` (MapMismatchError for another riser) and its name."""
     from ..maps import stability_maps as sm
     grid = sm.load_floquet_map(params, path or None)
+    check_kind(grid, "floquet", f"floquet_map_path {path}" if path else "the shipped Floquet map")
     if path:
         return grid, Path(path).name
     found = sm.find_floquet_map_path(params)  # the shipped file that answered (same search)
@@ -109,6 +110,7 @@ def load_equilibrium(params: RiserParams, path: str = "") -> tuple[GridMap | Non
     """
     if path:
         grid = GridMap.load(path, expected=params)
+        check_kind(grid, "equilibrium", f"equilibrium_map_path {path}")
         return grid, Path(path).name
     try:
         from ..maps.equilibrium_maps import load_equilibrium_map
@@ -131,6 +133,22 @@ def _map_name(grid: GridMap, path: str) -> str:
         if key in grid.metadata:
             return Path(str(grid.metadata[key])).name
     return f"{grid.kind} map {grid.fingerprint}"
+
+
+class MapKindError(ValueError):
+    """A map file of another kind than the one configured (Floquet vs equilibrium)."""
+
+
+def check_kind(grid: GridMap, kind: str, what: str) -> None:
+    """Refuse a map of another kind, in one line (never a KeyError at the first estimate)."""
+    if grid.kind != kind:
+        def name(k):
+            return _KIND_NAMES.get(k, f"a {k} map")
+        raise MapKindError(f"{what} holds {name(grid.kind)}, not {name(kind)} "
+                           f"(variables: {', '.join(sorted(grid.variables))})")
+
+
+_KIND_NAMES = {"floquet": "a Floquet map", "equilibrium": "an equilibrium map"}
 
 
 def check_map(grid: GridMap, params: RiserParams, what: str) -> None:
@@ -198,8 +216,10 @@ class StabilityStage:
     def __init__(self, params: RiserParams, floquet_map: GridMap, critical_set_down_m: float, *,
                  equilibrium_map: GridMap | None = None, map_name: str = "",
                  heave_point_mode: str = "auto", min_harmonic_fraction: float = 0.5):
+        check_kind(floquet_map, "floquet", "the Floquet map")
         check_map(floquet_map, params, "Floquet")
         if equilibrium_map is not None:
+            check_kind(equilibrium_map, "equilibrium", "the equilibrium map")
             check_map(equilibrium_map, params, "equilibrium")
         self.params = params
         self.floquet_map = floquet_map

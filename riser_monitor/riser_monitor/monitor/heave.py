@@ -56,6 +56,7 @@ class HeaveEstimatorConfig:
     hampel_threshold: float = 6.0             # [-] local robust z-score above which a sample is a spike
     max_stamp_jump_s: float = 5.0             # [s] stamps further ahead are held until confirmed
     clock_jump_samples: int = 5               # [-] consistent samples that confirm a clock jump
+    restart_gap_s: float = 20.0               # [s] an outage longer than this restarts the window
     gap_min_s: float = 1.5                    # [s] a spacing above max(gap_min_s, gap_factor * median dt) is a gap
     gap_factor: float = 5.0                   # [-]
     min_samples: int = 16                     # [-] fewer accepted samples: no estimate
@@ -68,7 +69,7 @@ class HeaveEstimatorConfig:
         for name in ("window_s", "min_frequency_rad_s", "max_frequency_rad_s", "oversampling",
                      "max_abs_heave_m", "spike_threshold", "gap_min_s", "gap_factor",
                      "max_heave_rate_m_s", "max_heave_accel_m_s2", "heave_noise_m",
-                     "hampel_threshold", "max_stamp_jump_s"):
+                     "hampel_threshold", "max_stamp_jump_s", "restart_gap_s"):
             v = getattr(self, name)
             if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v) or v <= 0:
                 raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
@@ -115,6 +116,16 @@ class HeaveEstimate:
     age_s: float = 0.0                # data time from the newest accepted sample to the estimate [s]
     rejected_by_reason: tuple = ()    # ((reason, count since start), ...) of the screening
     epoch: int = 0                    # screening discontinuities (level steps, clock jumps) so far
+
+    @property
+    def rejected_reasons(self) -> list:
+        """Reasons of ``rejected_by_reason`` (the message's parallel array)."""
+        return [k for k, _ in self.rejected_by_reason]
+
+    @property
+    def rejected_counts(self) -> np.ndarray:
+        """Counts of ``rejected_by_reason`` (the message's parallel array)."""
+        return np.array([v for _, v in self.rejected_by_reason], dtype=np.uint32)
 
     def heave_at(self, t_s):
         """The harmonic fit evaluated at absolute time(s) ``t_s`` [m]."""

@@ -34,6 +34,9 @@ screens one raw sample ``(t_s, h_m)``, in this order, every rejection counted by
    and against the sea's overall spread (the former screen): ``|h - median| >
    spike_threshold * 1.4826 MAD`` over the window AND a leap there    -> ``spike``.
 
+An outage longer than ``restart_gap_s`` (no accepted sample) restarts the window, a
+discontinuity like a level step (a fit across a long hole is not trustworthy).
+
 A *run* of at most ``max_spike_samples`` suspects (6-7) followed by a normal sample is
 rejected.  A longer run is not a spike: if its samples violated the physical bounds
 (6) but are consistent among themselves, the signal stepped (a bias step, a re-zeroed sensor):
@@ -308,6 +311,9 @@ class SampleScreen:
 
     def _push_in_order(self, t_s: float, h_m: float) -> list:
         cfg = self.config
+        if self._t and t_s - self._t[-1] > cfg.restart_gap_s:
+            # a long outage: a fit across the hole is not trustworthy, start afresh
+            self._restart(t_s, f"outage of {t_s - self._t[-1]:.1f} s")
         self._newest_t = t_s
         why, physical = self._suspicion(t_s, h_m)
         if why:

@@ -8,6 +8,14 @@ the alarm STALE when no estimate arrives: the data clock then runs on as ``newes
 time since it arrived`` (so sensor and monitor clocks need not agree).  /diagnostics carries
 one DiagnosticStatus (name ``<namespace>/riser_monitor``, level OK/WARN/ERROR/STALE,
 key-values), published on every update and at ``diagnostics_period_s``.
+
+Input faults seen on the ROS graph (monitor/graph_checks.py, every ``diagnostics_period_s``):
+``platform/heave`` offered with another type than ``input_type``, or by two publishers ->
+STALE with that reason; another publisher of ``riser/alarm`` (a second suite in the namespace)
+-> every reason says so and /diagnostics is ERROR.  Before any heave estimate arrives the node
+still publishes STALE ("no heave estimate yet" or the input fault) on its timer.  The data clock
+is the newest estimate's ``stamp + age_s`` (its newest accepted sample plus the silence after it)
+plus the time since that estimate arrived, so STALE is measured from the last accepted sample.
 """
 from __future__ import annotations
 
@@ -19,6 +27,7 @@ from rclpy.node import Node
 
 from .. import conversions
 from ..monitor.alarm_logic import AlarmLogic
+from ..monitor.graph_checks import HEAVE_TYPES, input_faults, suite_notes
 from . import _common as c
 
 
@@ -36,6 +45,9 @@ class AlarmNode(Node):
                                    "DiagnosticStatus name", read_only=True)
         self.hardware_id = c.declare(self, "hardware_id", ns.strip("/") or "riser",
                                      "DiagnosticStatus hardware_id", read_only=True)
+        self.input_type = c.declare(self, "input_type", "pointstamped",
+                                    "heave message type expected on platform/heave",
+                                    read_only=True, choices=c.INPUT_TYPES)
         self.logic = AlarmLogic(self.policy, self.params.yield_stress_pa)
         self.latest = None
         self._data_stamp = math.nan       # newest data time seen
@@ -53,10 +65,30 @@ class AlarmNode(Node):
     def _clock_s(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
 
-    def _saw(self, stamp_s: float) -> None:
-        if math.isfinite(stamp_s) and not (stamp_s <= self._data_stamp):
-            self._data_stamp = stamp_s
+    def _saw(self, stamp_s: float, age_s: float = 0.0) -> None:
+        data_s = stamp_s + (age_s if math.isfinite(age_s) else 0.0)
+        if math.isfinite(data_s) and not (data_s <= self._data_stamp):
+            self._data_stamp = data_s
             self._data_at = self._clock_s()
+
+    def check_graph(self) -> None:
+        """Heave type / second sensor / second suite, from the graph (monitor/graph_checks.py)."""
+        heave = self.resolve_topic_name(c.HEAVE_TOPIC)
+        alarm = self.resolve_topic_name(c.ALARM_TOPIC)
+
+        def fqn(info):
+            if info.node_name == "_NODE_NAME_UNKNOWN_":      # discovery not complete yet
+                return "an unknown node"
+            return f"{info.node_namespace.rstrip('/')}/{info.node_name}"
+
+        pubs = [(fqn(i), i.topic_type) for i in self.get_publishers_info_by_topic(heave)]
+        faults = input_faults(heave, pubs, HEAVE_TYPES[self.input_type])
+        notes = suite_notes({alarm: [fqn(i) for i in self.get_publishers_info_by_topic(alarm)]})
+        if faults != self.logic.input_faults or notes != self.logic.notes:
+            for line in faults + notes:
+                self.get_logger().error(line)
+        self.logic.input_faults = faults
+        self.logic.notes = notes
 
     def data_now_s(self) -> float:
         if not math.isfinite(self._data_stamp):
@@ -66,7 +98,7 @@ class AlarmNode(Node):
     def _on_estimate(self, msg) -> None:
         est = conversions.msg_to_heave_estimate(msg)
         if est.sample_count > 0:
-            self._saw(est.stamp_s)
+            self._saw(est.stamp_s, est.age_s)
         self.logic.on_estimate(est)
         if not est.valid:
             self._update(est.stamp_s)
@@ -80,14 +112,19 @@ class AlarmNode(Node):
         self.logic.on_state(conversions.msg_to_state(msg))
 
     def _on_timer(self) -> None:
+        self.check_graph()
         now = self.data_now_s()
         if not math.isfinite(now):
+            # no heave yet: say so (and why, when the graph tells) without starting the data
+            # clock on the node clock (the sensor's clock may differ)
+            self._publish(self.logic.waiting(self._clock_s()))
             return
-        if self.latest is None or self._clock_s() - self._data_at > self.policy.stale_after_s:
+        heave_age = now - self.logic.last_heave_s if math.isfinite(self.logic.last_heave_s) \
+            else math.inf
+        if self.latest is None or heave_age > self.policy.stale_after_s or self.logic.input_faults:
             self._update(now)
         elif self.latest is not None:
-            self.diag_pub.publish(conversions.alarm_to_diagnostics(
-                self.latest, self.diag_name, self.hardware_id, self.get_clock().now().to_msg()))
+            self._publish(self.latest, alarm=False)
 
     def _update(self, stamp_s: float) -> None:
         now = stamp_s if math.isfinite(stamp_s) else self.data_now_s()
@@ -95,9 +132,16 @@ class AlarmNode(Node):
             return
         out = self.logic.update(now)
         self.latest = out
-        self.pub.publish(conversions.alarm_to_msg(out, self.frame_id))
-        self.diag_pub.publish(conversions.alarm_to_diagnostics(
-            out, self.diag_name, self.hardware_id, self.get_clock().now().to_msg()))
+        self._publish(out)
+
+    def _publish(self, out, alarm: bool = True) -> None:
+        if alarm:
+            self.pub.publish(conversions.alarm_to_msg(out, self.frame_id))
+        diag = conversions.alarm_to_diagnostics(out, self.diag_name, self.hardware_id,
+                                                self.get_clock().now().to_msg())
+        if self.logic.notes:
+            diag.status[0].level = bytes([2])          # ERROR: another suite in the namespace
+        self.diag_pub.publish(diag)
 
 
 def main(args=None) -> int:

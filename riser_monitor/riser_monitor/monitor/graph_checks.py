@@ -1,0 +1,50 @@
+"""Faults of the input that only the ROS graph shows: a wrong message type, two sensors, two suites.
+
+The alarm node asks the graph (``get_publishers_info_by_topic``) who publishes the heave topic
+and this suite's outputs, and hands plain ``(node, type)`` pairs to these functions; nothing
+here imports ROS.  docs/faults.md lists what each finding does to the verdict:
+
+* ``input_faults`` -> the alarm is STALE with this reason (no trustworthy heave):
+  - the heave topic is offered with another message type than ``input_type`` (DDS never
+    matches it: the estimator receives nothing and would only say "waiting");
+  - more than one node publishes heave of the expected type (two sensors, or two synthetic
+    sources): their samples would be mixed into one estimate.
+* ``suite_notes`` -> appended to every alarm reason and raises /diagnostics to ERROR: another
+  node publishes this suite's outputs (a second monitor in the same namespace duplicates the
+  alarms and /diagnostics).
+"""
+from __future__ import annotations
+
+#: ROS type names of the heave inputs, by ``input_type``
+HEAVE_TYPES = {"pointstamped": "geometry_msgs/msg/PointStamped",
+               "float64": "std_msgs/msg/Float64"}
+
+
+def input_faults(topic: str, publishers, expected_type: str) -> tuple:
+    """Findings on the heave topic; ``publishers``: ``[(node name, type name), ...]``."""
+    pubs = list(publishers)
+    out = []
+    wrong = sorted({(n, ty) for n, ty in pubs if ty != expected_type})
+    if wrong:
+        types = ", ".join(sorted({ty for _, ty in wrong}))
+        nodes = ", ".join(n for n, _ in wrong)
+        out.append(f"{topic} is offered as {types} by {nodes}; this suite expects "
+                   f"{expected_type} (parameter input_type): no heave received")
+    right = sorted(n for n, ty in pubs if ty == expected_type)      # endpoints, not names
+    if len(right) > 1:
+        out.append(f"{len(right)} publishers of heave on {topic} ({', '.join(right)}): samples "
+                   "of two sensors would be mixed; keep one")
+    return tuple(out)
+
+
+def suite_notes(outputs: dict) -> tuple:
+    """Findings on this suite's outputs; ``outputs``: ``{topic: [publisher node names]}`` of
+    topics this suite publishes exactly once (one endpoint more is another suite; two suites
+    in one namespace carry the same node names, so endpoints are counted, not names)."""
+    dup = {t: nodes for t, nodes in outputs.items() if len(nodes) > 1}
+    if not dup:
+        return ()
+    what = "; ".join(f"{len(n)} publishers of {t} ({', '.join(sorted(n))})"
+                     for t, n in sorted(dup.items()))
+    return (f"ANOTHER MONITOR in this namespace: {what}: alarms and /diagnostics are "
+            "duplicated; run one suite per namespace",)

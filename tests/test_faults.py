@@ -1,0 +1,285 @@
+"""Sensor faults (issue 17, docs/faults.md): never a false alarm, never a blind monitor.
+
+Every row of the fault table is a test.  The correct verdict for the clean sea, a harmonic
+heave of 3.0 m at 1.6 rad/s, is WARN (classical parametric resonance, paper section 4.2).
+Through each fault the monitor either keeps that verdict or says STALE with the right reason,
+returns to WARN within the documented time after the fault ends, and never says ALARM or
+CRITICAL because of the fault.
+
+Rows about the chain feed the pure chain (monitor/chain.py) on data time: the shipped
+(extensible) tension model, a 22 x 21 Floquet map computed here, a 100-segment simulator
+(one bad sample drives it to ALARM when it is not screened: the first test shows that the
+rows can fail).  Rows about the ROS graph and start-up use real nodes on DDS (test_nodes.py
+style) or a real process.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from riser_monitor.monitor.alarm_logic import AlarmOutput, AlarmPolicy
+from riser_monitor.monitor.assessment import RiserStateSummary
+from riser_monitor.monitor.chain import MonitorConfig, MonitorPipeline
+from riser_monitor.monitor.heave import HeaveEstimate, HeaveEstimatorConfig, HeaveWindow
+from riser_monitor.physics.model.params import RiserParams
+from riser_monitor.physics.model.regime import AlarmLevel, Regime
+
+PARAMS = RiserParams(tension_model="extensible")
+A_M, OMEGA = 3.0, 1.6                      # the correct verdict: WARN, parametric resonance
+RATE_HZ = 10.0
+WINDOW_S = 100.0
+PERIOD_S = 1.0                             # estimate / alarm update period (data time)
+STALE_AFTER_S = 5.0
+EXIT_UPDATES = 3
+#: documented recovery after a fault that restarts the window (a level step): coverage
+#: min_coverage * window (30 s here, 60 s shipped) plus the STALE exit updates, plus one period
+RESTART_RECOVERY_S = 0.3 * WINDOW_S + (EXIT_UPDATES + 1) * PERIOD_S
+#: documented recovery after an outage shorter than restart_gap_s: the STALE exit updates
+RESUME_RECOVERY_S = (EXIT_UPDATES + 1) * PERIOD_S
+
+
+@pytest.fixture(scope="module")
+def floquet_map():
+    from riser_monitor.physics.linear.floquet import stability_map
+    return stability_map(PARAMS, np.linspace(0.1, 2.2, 22), np.linspace(0.0, 5.0, 21),
+                         progress=False)
+
+
+@pytest.fixture(scope="module")
+def critical():
+    from riser_monitor.physics.linear.buckling import critical_set_down_m
+    return critical_set_down_m(PARAMS)
+
+
+def pipeline(floquet_map, critical, **estimator):
+    cfg = MonitorConfig(estimator=HeaveEstimatorConfig(window_s=WINDOW_S, **estimator),
+                        estimate_period_s=PERIOD_S, state_period_s=PERIOD_S, segments=100,
+                        lookahead="none", use_equilibrium_map=False,
+                        alarm=AlarmPolicy(stale_after_s=STALE_AFTER_S,
+                                          stale_exit_updates=EXIT_UPDATES))
+    return MonitorPipeline(PARAMS, cfg, floquet_map=floquet_map, critical_set_down_m=critical)
+
+
+def clean(t):
+    return A_M * np.sin(OMEGA * t)
+
+
+def feed(pipe, t, h, tick_until_s=None, arrival=None):
+    """Push samples (stamps ``t``, arriving at ``arrival``, default the stamps); during silences
+    of the arrivals longer than a period tick the chain once per period (as the nodes' timers
+    do).  Returns (alarms, states)."""
+    out = []
+    arrival = t if arrival is None else arrival
+    last = None
+    for ti, hi, ai in zip(t, h, arrival):
+        if last is not None and ai - last > 1.5 * PERIOD_S:
+            for now in np.arange(last + PERIOD_S, ai, PERIOD_S):
+                out.extend(pipe.tick(now))
+        out.extend(pipe.push_heave(ti, hi))
+        last = ai
+    if tick_until_s is not None:
+        for now in np.arange(last + PERIOD_S, tick_until_s, PERIOD_S):
+            out.extend(pipe.tick(now))
+    return ([o for o in out if isinstance(o, AlarmOutput)],
+            [o for o in out if isinstance(o, RiserStateSummary)])
+
+
+def first_warn_s(alarms):
+    return next(a.stamp_s for a in alarms if a.level == AlarmLevel.WARN)
+
+
+def assert_no_false_alarm(alarms):
+    bad = [(round(a.stamp_s, 1), a.level.name, a.reason) for a in alarms
+           if a.level in (AlarmLevel.ALARM, AlarmLevel.CRITICAL)]
+    assert not bad, bad[:3]
+
+
+def assert_correct_verdict(alarm):
+    assert alarm.level == AlarmLevel.WARN and alarm.regime == Regime.PARAMETRIC_RESONANCE, \
+        (alarm.level.name, alarm.regime_label, alarm.reason)
+
+
+def transitions(alarms):
+    out, prev = [], None
+    for a in alarms:
+        if a.level != prev:
+            out.append((a.stamp_s, a.level, a.reason))
+            prev = a.level
+    return out
+
+
+T = np.arange(0.05, 240.0, 1.0 / RATE_HZ)
+
+
+@pytest.fixture(scope="module")
+def clean_run(floquet_map, critical):
+    alarms, states = feed(pipeline(floquet_map, critical), T, clean(T))
+    return alarms, states
+
+
+def test_clean_sea_gives_warn_parametric_resonance(clean_run):
+    alarms, states = clean_run
+    assert_no_false_alarm(alarms)
+    assert_correct_verdict(alarms[-1])
+    assert [lv for _, lv, _ in transitions(alarms)] == [AlarmLevel.STALE, AlarmLevel.WARN]
+
+
+def test_one_unscreened_spike_would_raise_a_false_alarm(floquet_map, critical, clean_run):
+    """The rows can fail: with the physical bounds and the Hampel test switched off (the old
+    screen: the robust band of the whole window, ~19 m for this sea) one +10 m sample reaches
+    the model and its bending stress says ALARM."""
+    h = clean(T)
+    h[np.argmin(np.abs(T - 150.0))] += 10.0
+    pipe = pipeline(floquet_map, critical, max_heave_rate_m_s=1e6, max_heave_accel_m_s2=1e6,
+                    hampel_threshold=1e6)
+    alarms, states = feed(pipe, T, h)
+    assert max(a.level for a in alarms if a.level != AlarmLevel.STALE) >= AlarmLevel.ALARM
+    clean_peak = max(s.max_bending_stress_pa for s in clean_run[1])
+    assert max(s.max_bending_stress_pa for s in states) > 3.0 * clean_peak
+
+
+@pytest.mark.parametrize("spikes", ["single_10m", "two_percent_5_and_10m"])
+def test_spikes_never_reach_the_model(floquet_map, critical, clean_run, spikes):
+    h = clean(T)
+    if spikes == "single_10m":
+        hit = np.array([np.argmin(np.abs(T - 150.0))])
+        h[hit] += 10.0
+    else:
+        rng = np.random.default_rng(17)
+        hit = np.flatnonzero((rng.random(T.size) < 0.02) & (T > 100.0) & (T < 200.0))
+        h[hit] += rng.choice([5.0, 10.0], hit.size)
+    pipe = pipeline(floquet_map, critical)
+    alarms, states = feed(pipe, T, h)
+    assert_no_false_alarm(alarms)
+    assert_correct_verdict(alarms[-1])
+    # the verdict held through the spikes (no STALE, no flicker), the model never saw them
+    assert [lv for _, lv, _ in transitions(alarms)] == [AlarmLevel.STALE, AlarmLevel.WARN]
+    clean_peak = max(s.max_bending_stress_pa for s in clean_run[1])
+    assert max(s.max_bending_stress_pa for s in states) == pytest.approx(clean_peak, rel=0.02)
+    by = pipe.estimator.window.rejected_by_reason
+    assert by["rate"] + by["acceleration"] + by["spike"] == hit.size
+    est = pipe.estimator.latest
+    assert dict(est.rejected_by_reason) == {k: v for k, v in by.items() if v}
+
+
+def test_bias_from_the_start_waits_for_the_mean_then_warns(floquet_map, critical, clean_run):
+    pipe = pipeline(floquet_map, critical)
+    alarms, states = feed(pipe, T, clean(T) + 20.0)
+    assert_no_false_alarm(alarms)
+    assert_correct_verdict(alarms[-1])
+    assert first_warn_s(alarms) == pytest.approx(first_warn_s(clean_run[0]), abs=PERIOD_S)
+    # the model waited for the mean: it was never driven by the 20 m offset
+    assert pipe.simulator.waited_samples > 0
+    assert max(abs(s.heave_m) for s in states) < A_M + 0.1
+    assert pipe.estimator.latest.mean_m == pytest.approx(20.0, abs=0.05)
+
+
+def test_bias_step_mid_run_is_stale_with_its_reason_then_warns_again(floquet_map, critical):
+    step_s = 150.0
+    pipe = pipeline(floquet_map, critical)
+    alarms, states = feed(pipe, T, clean(T) + np.where(T >= step_s, 20.0, 0.0))
+    assert_no_false_alarm(alarms)
+    tr = transitions(alarms)
+    assert [lv for _, lv, _ in tr] == [AlarmLevel.STALE, AlarmLevel.WARN, AlarmLevel.STALE,
+                                       AlarmLevel.WARN]
+    t_stale, _, why = tr[2]
+    assert step_s <= t_stale <= step_s + 2 * PERIOD_S
+    assert "stepped +20" in why and "bias step" in why
+    assert tr[3][0] - step_s <= RESTART_RECOVERY_S
+    assert_correct_verdict(alarms[-1])
+    assert max(abs(s.heave_m) for s in states) < A_M + 0.1
+
+
+def test_outage_is_one_stale_episode_and_the_resumption_is_no_load(floquet_map, critical,
+                                                                  clean_run):
+    gap = (T > 120.0) & (T < 180.0)
+    pipe = pipeline(floquet_map, critical)
+    alarms, states = feed(pipe, T[~gap], clean(T[~gap]))
+    assert_no_false_alarm(alarms)
+    tr = transitions(alarms)
+    assert [lv for _, lv, _ in tr] == [AlarmLevel.STALE, AlarmLevel.WARN, AlarmLevel.STALE,
+                                       AlarmLevel.WARN]
+    last_s = T[T <= 120.0][-1]
+    assert STALE_AFTER_S < tr[2][0] - last_s <= STALE_AFTER_S + PERIOD_S
+    assert "no heave for" in tr[2][2]
+    # an outage longer than restart_gap_s restarts the window (a fit across a long hole is
+    # not trustworthy): the verdict returns once the new window is valid
+    assert tr[3][0] - 180.0 <= RESTART_RECOVERY_S
+    assert_correct_verdict(alarms[-1])
+    # the model was held, then ramped: the resumption is no load
+    assert pipe.simulator.holds == 1
+    clean_peak = max(s.max_bending_stress_pa for s in clean_run[1])
+    assert max(s.max_bending_stress_pa for s in states) < 1.2 * clean_peak
+
+
+def test_a_sensor_that_stops_is_stale_from_the_documented_time_without_flicker(floquet_map,
+                                                                                critical):
+    t = T[T < 150.0]
+    pipe = pipeline(floquet_map, critical)
+    alarms, _ = feed(pipe, t, clean(t), tick_until_s=400.0)
+    tr = transitions(alarms)
+    assert [lv for _, lv, _ in tr] == [AlarmLevel.STALE, AlarmLevel.WARN, AlarmLevel.STALE]
+    t_stale, _, why = tr[2]
+    assert STALE_AFTER_S < t_stale - t[-1] <= STALE_AFTER_S + PERIOD_S
+    # the reason measures the silence from the last accepted sample, on the same clock
+    late = alarms[-1]
+    assert f"no heave for {late.stamp_s - t[-1]:.1f} s" in late.reason
+
+
+def test_one_far_future_stamp_is_an_outlier_not_the_new_clock(floquet_map, critical):
+    t = T.copy()
+    t[np.argmin(np.abs(T - 150.0))] += 86400.0
+    pipe = pipeline(floquet_map, critical)
+    alarms, _ = feed(pipe, t, clean(T), arrival=T)
+    assert [lv for _, lv, _ in transitions(alarms)] == [AlarmLevel.STALE, AlarmLevel.WARN]
+    assert pipe.estimator.window.rejected_by_reason["stamp_outlier"] == 1
+    assert_correct_verdict(alarms[-1])
+
+
+def test_all_stamps_zero_is_stale_and_the_reason_names_the_stamps(floquet_map, critical):
+    pipe = pipeline(floquet_map, critical)
+    out = []
+    for k in range(200):
+        out.extend(pipe.push_heave(0.0, clean(0.1 * k)))
+        if k % 10 == 9:
+            out.extend(pipe.tick(0.1 * k))
+    alarms = [o for o in out if isinstance(o, AlarmOutput)]
+    assert alarms and all(a.level == AlarmLevel.STALE for a in alarms)
+    assert "stamped zero" in alarms[-1].reason and "sensor clock not set" in alarms[-1].reason
+    assert pipe.estimator.window.rejected_by_reason["bad_stamp"] == 199
+
+
+def test_a_persistent_clock_jump_is_accepted_after_consistent_samples():
+    cfg = HeaveEstimatorConfig(window_s=WINDOW_S)
+    w = HeaveWindow(cfg)
+    t = np.arange(0.05, 60.0, 0.1)
+    for ti in t:
+        w.push(ti, clean(ti))
+    # the sensor clock jumps back 30 s and stays there: held, then accepted after 5 samples
+    back = t[-1] + 0.1 - 30.0 + np.arange(0.0, 3.0, 0.1)
+    accepted = [w.push(ti, clean(ti + 30.0)) for ti in back]
+    assert all(a == [] for a in accepted[:cfg.clock_jump_samples - 1])
+    assert len(accepted[cfg.clock_jump_samples - 1]) == cfg.clock_jump_samples
+    assert w.epoch == 1 and "clock jumped back" in w.discontinuities[-1][1]
+    assert w.newest_stamp_s == pytest.approx(back[-1])
+    # and forward: a +1000 s jump that persists restarts the window on the new clock
+    ahead = back[-1] + 1000.0 + np.arange(0.1, 1.0, 0.1)
+    for ti in ahead:
+        w.push(ti, 0.0)
+    assert w.epoch == 2 and w.newest_stamp_s == pytest.approx(ahead[-1])
+    assert w.rejected_by_reason["out_of_order"] == 0 and w.rejected_by_reason["stamp_outlier"] == 0
+
+
+def test_rejections_and_age_are_reported_in_the_estimate():
+    w = HeaveWindow(HeaveEstimatorConfig(window_s=WINDOW_S))
+    for ti in np.arange(0.05, 80.0, 0.1):
+        w.push(ti, clean(ti))
+    w.push(80.05, math.nan)
+    w.push(80.1, clean(80.1) + 10.0)
+    w.push(80.15, clean(80.15))
+    est = w.estimate(now_s=90.15)
+    assert isinstance(est, HeaveEstimate)
+    assert dict(est.rejected_by_reason) == {"nonfinite": 1, "rate": 1}
+    assert est.age_s == pytest.approx(10.0)
