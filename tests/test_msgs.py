@@ -48,6 +48,12 @@ def _fill(msg, seed: int):
         elif ftype == "sequence<double>":
             value = [k + j * 0.5 + 1e-9 for j in range(7)]
             expected[field] = value
+        elif ftype == "sequence<string>":
+            value = [f"{field} {j}" for j in range(3)]
+            expected[field] = value
+        elif ftype.startswith("sequence<uint"):
+            value = [k + j for j in range(3)]
+            expected[field] = value
         else:  # a new field type: make this test be extended rather than silently skip it
             raise AssertionError(f"{type(msg).__name__}.{field}: no filler for type {ftype!r}")
         setattr(msg, field, value)

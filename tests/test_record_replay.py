@@ -386,7 +386,8 @@ def test_replaying_a_sample_bag_drives_the_live_nodes_to_its_verdict(ros, name):
     assert alarms, "no alarm from the live nodes"
     final = alarms[-1]
     expected = entry["live_final_alarm"]
-    assert (LEVEL_NAMES[final.level], final.regime_label) == (expected["level"], expected["regime"])
+    assert (LEVEL_NAMES[final.level], final.regime_label) == (expected["level"], expected["regime"]), \
+        final.reason
     if entry["paper_regime"]:
         assert final.regime_label == entry["paper_regime"]
     offline = analyze_bag(bag, progress=False)
