@@ -21,6 +21,8 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <!-- rainflow counting (issue 15): PyPI only, pinned in requirements.txt -->
+  <exec_depend>python3-fatpack-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -10,6 +10,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/StabilityAssessment.msg"
   "msg/RiserState.msg"
   "msg/RegimeAlarm.msg"
+  "msg/Fatigue.msg"
   DEPENDENCIES std_msgs
 )
 

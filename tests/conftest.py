@@ -52,3 +52,10 @@ def ros_context(ros):
 @pytest.fixture
 def ros_executor(ros):
     return ros.executor
+
+
+@pytest.fixture(autouse=True)
+def _private_fatigue_state(tmp_path_factory, monkeypatch):
+    """Every test gets its own $XDG_STATE_HOME, so the default fatigue store (issue 15) of a
+    node or pipeline built by a test never touches the user's and never leaks between tests."""
+    monkeypatch.setenv("XDG_STATE_HOME", str(tmp_path_factory.mktemp("state")))

@@ -59,6 +59,13 @@
     lookahead_horizon_s: 600.0
     lookahead_period_s: 60.0
     markers: true
+    # fatigue (issue 15, monitor/fatigue.py): rainflow + DNV-RP-C203 Miner damage, kept across
+    # restarts in an SQLite store; "" = $XDG_STATE_HOME/riser_monitor (~/.local/state/riser_monitor)
+    fatigue.store_path: ""
+    fatigue.sn_curve: D-cp                   # <class>[-cp|-fc], DNV-RP-C203 Tables 2-1, 2-2, 2-4
+    fatigue.scf: 1.0
+    fatigue.design_fatigue_factor: 10.0
+    fatigue.commit_interval_s: 60.0          # a SIGKILL loses at most this much counting
     # alarm
     alarm.stale_after_s: 5.0
     alarm.rise_updates: 2

@@ -13,6 +13,7 @@ import numpy as np
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point
+from riser_msgs.msg import Fatigue as FatigueMsg
 from riser_msgs.msg import HeaveEstimate as HeaveEstimateMsg
 from riser_msgs.msg import RegimeAlarm as RegimeAlarmMsg
 from riser_msgs.msg import RiserState as RiserStateMsg
@@ -22,6 +23,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from .monitor.alarm_logic import DIAGNOSTIC_LEVEL, AlarmOutput
 from .monitor.assessment import RiserStateSummary, StabilityResult
+from .monitor.fatigue import FatigueSummary
 from .monitor.heave import HeaveEstimate, harmonic_share
 from .physics.model.regime import AlarmLevel, Regime
 
@@ -172,6 +174,40 @@ def msg_to_state(m: RiserStateMsg) -> RiserStateSummary:
         predicted_max_deflection_m=m.predicted_max_deflection_m,
         predicted_max_bending_stress_pa=m.predicted_max_bending_stress_pa,
         predicted_regime=_regime(m.predicted_regime))
+
+
+# ---- Fatigue ----------------------------------------------------------------------------
+def fatigue_to_msg(f: FatigueSummary, frame_id: str = "") -> FatigueMsg:
+    m = FatigueMsg()
+    m.header.stamp = to_stamp(f.stamp_s)
+    m.header.frame_id = frame_id
+    m.sn_curve = f.sn_curve
+    m.stress_concentration_factor = float(f.stress_concentration_factor)
+    m.design_fatigue_factor = float(f.design_fatigue_factor)
+    m.depth_m = np.asarray(f.depth_m, dtype=float)
+    m.damage = np.asarray(f.damage, dtype=float)
+    m.damage_rate_per_year = np.asarray(f.damage_rate_per_year, dtype=float)
+    m.worst_station = _u32(f.worst_station)
+    m.worst_depth_m = float(f.worst_depth_m)
+    m.max_damage = float(f.max_damage)
+    m.max_damage_rate_per_year = float(f.max_damage_rate_per_year)
+    m.remaining_life_years = float(f.remaining_life_years)
+    m.counted_time_s = float(f.counted_time_s)
+    m.store_path = f.store_path
+    return m
+
+
+def msg_to_fatigue(m: FatigueMsg) -> FatigueSummary:
+    return FatigueSummary(
+        stamp_s=from_stamp(m.header.stamp), sn_curve=m.sn_curve,
+        stress_concentration_factor=m.stress_concentration_factor,
+        design_fatigue_factor=m.design_fatigue_factor,
+        depth_m=np.asarray(m.depth_m, dtype=float), damage=np.asarray(m.damage, dtype=float),
+        damage_rate_per_year=np.asarray(m.damage_rate_per_year, dtype=float),
+        worst_station=int(m.worst_station), worst_depth_m=m.worst_depth_m,
+        max_damage=m.max_damage, max_damage_rate_per_year=m.max_damage_rate_per_year,
+        remaining_life_years=m.remaining_life_years, counted_time_s=m.counted_time_s,
+        store_path=m.store_path)
 
 
 # ---- RegimeAlarm and /diagnostics --------------------------------------------------------

@@ -22,6 +22,7 @@ import enum
 import math
 import sys
 import time
+import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Iterable, TextIO
@@ -38,6 +39,7 @@ OUTPUT_TOPICS = {
     "StabilityResult": ("/riser/stability", "riser_msgs/msg/StabilityAssessment"),
     "RiserStateSummary": ("/riser/state", "riser_msgs/msg/RiserState"),
     "AlarmOutput": ("/riser/alarm", "riser_msgs/msg/RegimeAlarm"),
+    "FatigueSummary": ("/riser/fatigue", "riser_msgs/msg/Fatigue"),
 }
 LEVEL_NAMES = {0: "ok", 1: "warn", 2: "alarm", 3: "critical", 4: "stale"}
 SEVERITY = {0: 0, 4: 1, 1: 2, 2: 3, 3: 4}  # stale ranks above ok, below warn
@@ -119,7 +121,8 @@ class ConversionsEncoder:
         self.frame_id = frame_id
         self._serialize = serialize_message
         self._convert = {"HeaveEstimate": c.heave_estimate_to_msg, "StabilityResult": c.stability_to_msg,
-                         "RiserStateSummary": c.state_to_msg, "AlarmOutput": c.alarm_to_msg}
+                         "RiserStateSummary": c.state_to_msg, "AlarmOutput": c.alarm_to_msg,
+                         "FatigueSummary": c.fatigue_to_msg}
 
     def encode(self, out) -> tuple[str, str, bytes] | None:
         name = type(out).__name__
@@ -212,6 +215,9 @@ class OfflineSummary:
     max_stress_pa: float = math.nan
     max_stress_s: float = math.nan
     max_stress_depth_m: float = math.nan
+    fatigue_max_damage: float = math.nan      # [-] largest Miner damage at the end (issue 15)
+    fatigue_worst_depth_m: float = math.nan   # [m] where
+    fatigue_store: str = ""                   # the offline analysis's own store
     truncated: bool = False
     output: str = ""
     levels: list[tuple[float, int, int]] = field(default_factory=list, repr=False)  # (t, level, regime)
@@ -237,6 +243,8 @@ class OfflineSummary:
             "final_alarm": {"level": self.final_level, "regime": self.final_regime},
             "max_bending_stress": {"stress_pa": self.max_stress_pa, "at_s": rel(self.max_stress_s),
                                    "depth_m": self.max_stress_depth_m},
+            "fatigue": {"max_damage": self.fatigue_max_damage,
+                        "worst_depth_m": self.fatigue_worst_depth_m, "store": self.fatigue_store},
             "output": self.output,
         }
 
@@ -254,6 +262,9 @@ class OfflineSummary:
             (f"max stress     {s['stress_pa'] / 1e6:.2f} MPa at t = {s['at_s']:.1f} s, z = {s['depth_m']:.0f} m"
              if math.isfinite(self.max_stress_pa) else "max stress     (no simulated state)"),
         ]
+        if math.isfinite(self.fatigue_max_damage):
+            lines.append(f"fatigue        max damage {self.fatigue_max_damage:.3g} at z = "
+                         f"{self.fatigue_worst_depth_m:.0f} m (store {self.fatigue_store})")
         if self.output:
             lines.append(f"output bag     {self.output}")
         return "\n".join(lines)
@@ -281,10 +292,12 @@ def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topi
     if not hasattr(msg0, "point") or not hasattr(msg0, "header"):
         raise UndecodableTypeError(f"{str(bag)!r}: {topic!r} does not carry PointStamped heave")
 
-    if pipeline is None:
+    own_pipeline = pipeline is None
+    if own_pipeline:
         from riser_monitor.monitor.chain import MonitorConfig, MonitorPipeline
         from riser_monitor.physics.model.params import RiserParams
-        pipeline = MonitorPipeline(params or RiserParams(), config or MonitorConfig())
+        config = offline_fatigue_config(config or MonitorConfig(), output)
+        pipeline = MonitorPipeline(params or RiserParams(), config)
 
     definitions = definitions or DefinitionSource()
     encoder = writer = None
@@ -316,6 +329,10 @@ def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topi
                     summary.max_stress_pa = float(out.max_bending_stress_pa)
                     summary.max_stress_s = float(out.stamp_s)
                     summary.max_stress_depth_m = float(out.max_bending_stress_depth_m)
+            elif name == "FatigueSummary":
+                summary.fatigue_max_damage = float(out.max_damage)
+                summary.fatigue_worst_depth_m = float(out.worst_depth_m)
+                summary.fatigue_store = out.store_path
             elif name == "AlarmOutput":
                 summary.alarms += 1
                 level, regime = int(out.level), int(out.regime)
@@ -353,11 +370,29 @@ def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topi
             if progress and summary.samples % 64 == 0:
                 bar.update(summary.samples, summary.data_end_s - summary.data_start_s)
     finally:
+        if own_pipeline:
+            pipeline.close()
         summary.wall_s = time.perf_counter() - t_wall0
         bar.close(summary.samples, summary.duration_s)
         if writer is not None:
             writer.close()
     return summary
+
+
+def offline_fatigue_config(config, output):
+    """The offline analysis counts fatigue into a store of its own, unless the configuration
+    names one (``fatigue.store_path`` other than the default ``:memory:``):
+    ``<output>.fatigue.sqlite`` beside the output bag (derived data: replaced on a re-run, like
+    the bag), else in memory (not kept).  Never the live monitor's store by default."""
+    from riser_monitor.monitor.fatigue_store import MEMORY
+    fat = config.fatigue
+    if not fat.enabled or fat.store_path != MEMORY or output is None:
+        return config           # told otherwise, or nothing to keep it beside (in memory)
+    if output is not None:
+        path = str(output) + ".fatigue.sqlite"
+        for suffix in ("", "-wal", "-shm"):
+            Path(path + suffix).unlink(missing_ok=True)
+    return dataclasses.replace(config, fatigue=dataclasses.replace(fat, store_path=path))
 
 
 def verdict_at(levels: Iterable[tuple[float, int, int]], t_s: float) -> tuple[int, int] | None:

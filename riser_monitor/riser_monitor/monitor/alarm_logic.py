@@ -14,7 +14,9 @@ Level policy (raw level of one update, highest rule wins; docs/nodes.md repeats 
            or a stable point closer than ``warn_amplitude_margin_m`` to an instability boundary
            along a, or a static margin below ``warn_static_margin_m`` (set-down near or past
            the static critical set-down), or utilization > ``warn_utilization``, or the heave
-           point outside the map (answer from its edge) or regime UNKNOWN.
+           point outside the map (answer from its edge) or regime UNKNOWN, or the fatigue
+           damage rate at the current sea state above
+           ``warn_fatigue_rate_per_year`` (riser/fatigue, monitor/fatigue.py).
 * OK       otherwise (Floquet-stable, margins comfortable, low stress).
 
 Governing stress: the largest of the look-ahead's predicted equilibrium stress and the
@@ -57,10 +59,12 @@ class AlarmPolicy:
     rise_hold_s: float = 0.0                # [s]
     fall_updates: int = 5                   # [-]
     fall_hold_s: float = 30.0               # [s]
+    warn_fatigue_rate_per_year: float = 1.0    # [1/year] WARN above: a sea state that spends the
+    #                                            whole Miner capacity (D = 1) within a year
 
     def __post_init__(self):
         for name in ("warn_utilization", "alarm_utilization", "critical_utilization",
-                     "stale_after_s", "stress_memory_s"):
+                     "stale_after_s", "stress_memory_s", "warn_fatigue_rate_per_year"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
@@ -115,7 +119,7 @@ class AlarmOutput:
 def judge(policy: AlarmPolicy, yield_stress_pa: float, now_s: float,
           estimate: HeaveEstimate | None, stability: StabilityResult | None,
           state: RiserStateSummary | None, simulated_stress_pa: float = math.nan,
-          last_heave_s: float = math.nan) -> Verdict:
+          last_heave_s: float = math.nan, fatigue=None) -> Verdict:
     """The raw level for one update (policy in the module docstring)."""
     if estimate is None:
         return Verdict(AlarmLevel.STALE, Regime.UNKNOWN, "no heave estimate yet")
@@ -178,6 +182,11 @@ def judge(policy: AlarmPolicy, yield_stress_pa: float, now_s: float,
                  "boundary")
     if math.isfinite(util) and util > policy.warn_utilization:
         return v(AlarmLevel.WARN, f"bending stress {util:.2f} of yield")
+    rate = fatigue.max_damage_rate_per_year if fatigue is not None else math.nan
+    if math.isfinite(rate) and rate > policy.warn_fatigue_rate_per_year:
+        return v(AlarmLevel.WARN, f"fatigue damage rate {rate:.3g}/year at {fatigue.worst_depth_m:.0f} m"
+                 f" (remaining life {fatigue.remaining_life_years:.3g} years with DFF "
+                 f"{fatigue.design_fatigue_factor:g})")
     if stability.outside_map or regime == Regime.UNKNOWN:
         return v(AlarmLevel.WARN, "heave point outside the stability map")
     return v(AlarmLevel.OK, f"stable (multiplier {mult:.3f})")
@@ -192,6 +201,7 @@ class AlarmLogic:
         self.estimate: HeaveEstimate | None = None
         self.stability: StabilityResult | None = None
         self.state: RiserStateSummary | None = None
+        self.fatigue = None                         # latest FatigueSummary (monitor/fatigue.py)
         self.last_heave_s = math.nan
         self._stress = deque()                      # (stamp, max stress) of simulated states
         self.level = AlarmLevel.STALE
@@ -219,6 +229,9 @@ class AlarmLogic:
         while self._stress and self._stress[0][0] < state.stamp_s - self.policy.stress_memory_s:
             self._stress.popleft()
 
+    def on_fatigue(self, summary) -> None:
+        self.fatigue = summary
+
     def simulated_stress_pa(self) -> float:
         vals = [s for _, s in self._stress if math.isfinite(s)]
         return max(vals) if vals else math.nan
@@ -228,7 +241,7 @@ class AlarmLogic:
         """Judge the current inputs at data time ``now_s`` and apply the hysteresis."""
         p = self.policy
         verdict = judge(p, self.yield_stress_pa, now_s, self.estimate, self.stability, self.state,
-                        self.simulated_stress_pa(), self.last_heave_s)
+                        self.simulated_stress_pa(), self.last_heave_s, self.fatigue)
         self.last_verdict = verdict
         raw = verdict.level
         if not math.isfinite(self.level_since_s):

@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from .alarm_logic import AlarmLogic, AlarmOutput, AlarmPolicy
+from .fatigue import FatigueConfig, FatigueStage, FatigueSummary
 from .assessment import (LookAhead, RiserStateSummary, StabilityResult, assess_stability,
                                  look_ahead_from_map)
 from ..maps.store import GridMap, MapMismatchError
@@ -51,6 +52,7 @@ class MonitorConfig:
 
     estimator: HeaveEstimatorConfig = field(default_factory=HeaveEstimatorConfig)
     alarm: AlarmPolicy = field(default_factory=AlarmPolicy)
+    fatigue: FatigueConfig = field(default_factory=FatigueConfig)  # rainflow + Miner (issue 15)
     estimate_period_s: float = 1.0      # [s] data time between estimates (and alarm updates)
     heave_point: str = "auto"           # which (a, Omega) is looked up: harmonic fit, spectral, auto
     min_harmonic_fraction: float = 0.5  # [-] auto: harmonic fit when R^2 >= this, else spectral
@@ -221,7 +223,7 @@ class SimulatorStage:
     """The nonlinear riser driven by measured heave samples, and the look-ahead."""
 
     def __init__(self, params: RiserParams, config: MonitorConfig,
-                 equilibrium_map: GridMap | None = None):
+                 equilibrium_map: GridMap | None = None, *, fatigue_store_name: str = "riser"):
         from ..physics.nonlinear.fdm import RiserSimulator
 
         self.params = params
@@ -247,6 +249,11 @@ class SimulatorStage:
         self._next_forward_s = -math.inf
         self.look = LookAhead()
         self._forward = None
+        # fatigue (issue 15): hot-spot stress sampled through the simulator's observer hook
+        self.fatigue = (FatigueStage(params, config.fatigue, self.sim.disc, self.station_index,
+                                     store_name=fatigue_store_name)
+                        if config.fatigue.enabled else None)
+        self._fatigue_out: FatigueSummary | None = None
 
     @property
     def sim_data_time_s(self) -> float:
@@ -291,7 +298,19 @@ class SimulatorStage:
         self._next_state_s = t_new + self.config.state_period_s
         if not self._advance_buffer():
             return None
+        if self.fatigue is not None:
+            self._fatigue_out = self.fatigue.after_advance(t_new) or self._fatigue_out
         return self.summary(t_new)
+
+    def pop_fatigue(self) -> FatigueSummary | None:
+        """The fatigue summary of the newest count since the last call (None if none)."""
+        out, self._fatigue_out = self._fatigue_out, None
+        return out
+
+    def close(self) -> None:
+        """Count and commit the fatigue of what was simulated; close the store."""
+        if self.fatigue is not None:
+            self.fatigue.close()
 
     def _advance_buffer(self) -> bool:
         """Run the model through the buffered samples; False when there was nothing to run."""
@@ -307,7 +326,11 @@ class SimulatorStage:
         def heave(t_rel):
             return np.interp(np.asarray(t_rel) + t0, tb, hb)
 
-        self.sim.advance(duration, heave)
+        if self.fatigue is not None:
+            self.sim.advance(duration, heave, observer=self.fatigue.observer(t0),
+                             observe_every_s=self.config.fatigue.sample_period_s)
+        else:
+            self.sim.advance(duration, heave)
         # keep the newest sample: it starts the next interpolation interval
         self._tb, self._hb = [self._tb[-1]], [self._hb[-1]]
         return True
@@ -405,6 +428,10 @@ class MonitorPipeline:
             if state is not None:
                 self.alarm.on_state(state)
                 out.append(state)
+            fat = self.simulator.pop_fatigue()
+            if fat is not None:
+                self.alarm.on_fatigue(fat)
+                out.append(fat)
         if self.estimator.due():
             out.extend(self._estimate_and_judge(None))
         return out
@@ -429,6 +456,11 @@ class MonitorPipeline:
         self.latest_alarm = alarm
         out.append(alarm)
         return out
+
+    def close(self) -> None:
+        """Commit and close what holds files (the fatigue store)."""
+        if self.simulator is not None:
+            self.simulator.close()
 
     def run(self, t_s, h_m) -> list:
         """Push whole arrays; returns every output (convenience for offline analysis)."""

@@ -26,6 +26,7 @@ ESTIMATE_TOPIC = "heave/estimate"
 STABILITY_TOPIC = "riser/stability"
 STATE_TOPIC = "riser/state"
 ALARM_TOPIC = "riser/alarm"
+FATIGUE_TOPIC = "riser/fatigue"
 MARKER_TOPIC = "riser/markers"
 DIAGNOSTICS_TOPIC = "/diagnostics"
 
@@ -171,6 +172,7 @@ def declare_alarm_policy(node) -> AlarmPolicy:
         "rise_hold_s": "seconds a higher level must persist before the alarm rises [s]",
         "fall_updates": "updates a lower level must persist before the alarm falls [-]",
         "fall_hold_s": "seconds a lower level must persist before the alarm falls [s]",
+        "warn_fatigue_rate_per_year": "fatigue damage rate above which WARN [1/year]",
     }
     kw = {}
     for f in dataclasses.fields(AlarmPolicy):
@@ -180,6 +182,34 @@ def declare_alarm_policy(node) -> AlarmPolicy:
         return AlarmPolicy(**kw)
     except ValueError as exc:
         raise ValueError(f"alarm parameter: {exc}") from None
+
+
+def declare_fatigue(node):
+    """Fatigue counting settings ``fatigue.*`` (read-only), frozen into FatigueConfig."""
+    from ..monitor.fatigue import FatigueConfig
+    c = FatigueConfig()
+    doc = {
+        "enabled": "count fatigue damage of the simulated riser",
+        "sn_curve": "DNV-RP-C203 S-N curve <class>[-cp|-fc], e.g. D-cp",
+        "scf": "stress concentration factor on the hot-spot stress [-]",
+        "thickness_m": "wall thickness of the thickness effect [m]; 0 = the riser's",
+        "mean_stress": "none (welded) or dnv_base_material (DNV-RP-C203 2.5)",
+        "design_fatigue_factor": "DFF [-]: allowed damage 1/DFF over the life",
+        "sample_period_s": "hot-spot stress sampled this often [s]",
+        "count_period_s": "data time between rainflow counts and riser/fatigue [s]",
+        "commit_interval_s": "data time between durable commits (lost at most on SIGKILL) [s]",
+        "rate_window_s": "window of the damage rate [s]",
+        "store_path": "SQLite store (file or directory); '' = $XDG_STATE_HOME/riser_monitor "
+                      "(the shipped monitor.yaml); :memory: = not kept",
+    }
+    kw = {}
+    for f in dataclasses.fields(FatigueConfig):
+        default = getattr(c, f.name)
+        kw[f.name] = declare(node, f"fatigue.{f.name}", default, doc[f.name], read_only=True)
+    try:
+        return FatigueConfig(**kw)
+    except ValueError as exc:
+        raise ValueError(f"fatigue parameter: {exc}") from None
 
 
 def default_params_file() -> str:

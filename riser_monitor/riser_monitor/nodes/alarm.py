@@ -47,6 +47,7 @@ class AlarmNode(Node):
         self.create_subscription(conversions.StabilityAssessmentMsg, c.STABILITY_TOPIC,
                                  self._on_stability, q)
         self.create_subscription(conversions.RiserStateMsg, c.STATE_TOPIC, self._on_state, q)
+        self.create_subscription(conversions.FatigueMsg, c.FATIGUE_TOPIC, self._on_fatigue, q)
         self.period_s = period
         self.create_timer(period, self._on_timer)
 
@@ -78,6 +79,9 @@ class AlarmNode(Node):
 
     def _on_state(self, msg) -> None:
         self.logic.on_state(conversions.msg_to_state(msg))
+
+    def _on_fatigue(self, msg) -> None:
+        self.logic.on_fatigue(conversions.msg_to_fatigue(msg))
 
     def _on_timer(self) -> None:
         now = self.data_now_s()

@@ -48,7 +48,7 @@ from riser_monitor.bag.schema import DefinitionSource, normalize_type_name
 from riser_monitor.bag.writer import BagWriter, WriterOptions
 
 DEFAULT_TOPICS = ["platform/heave", "heave/estimate", "riser/stability", "riser/state",
-                  "riser/alarm", "/diagnostics"]
+                  "riser/alarm", "riser/fatigue", "/diagnostics"]
 #: Types of the suite's own topics (relative names), so they need no graph lookup.
 SUITE_TYPES = {
     "platform/heave": "geometry_msgs/msg/PointStamped",
@@ -56,6 +56,7 @@ SUITE_TYPES = {
     "riser/stability": "riser_msgs/msg/StabilityAssessment",
     "riser/state": "riser_msgs/msg/RiserState",
     "riser/alarm": "riser_msgs/msg/RegimeAlarm",
+    "riser/fatigue": "riser_msgs/msg/Fatigue",
     "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
 }
 

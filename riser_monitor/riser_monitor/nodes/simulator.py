@@ -12,7 +12,15 @@ Look-ahead (``lookahead``): the dynamic equilibrium predicted if the current sea
 persists, from the equilibrium map at the estimated (Omega, a) (``map``), or from a
 faster-than-real-time forward run of a copy of the model under the fitted harmonic heave
 (``forward``: ``lookahead_horizon_s`` every ``lookahead_period_s``, prediction = peaks of the
-second half), ``auto`` (map when present, else forward) or ``none``.  The node keeps its own
+second half), ``auto`` (map when present, else forward) or ``none``.
+
+Fatigue (issue 15, ``fatigue.*``, monitor/fatigue.py): the hot-spot stress at the stations is
+sampled every ``fatigue.sample_period_s`` through the simulator's observer hook,
+rainflow-counted, and the Miner damage (DNV-RP-C203 ``fatigue.sn_curve``) accumulated in an
+SQLite store (``fatigue.store_path``; default ``$XDG_STATE_HOME/riser_monitor/
+fatigue_<namespace>_<riser fingerprint>.sqlite``), committed every
+``fatigue.commit_interval_s`` of data time and at shutdown; published as riser_msgs/Fatigue on
+``riser/fatigue`` every ``fatigue.count_period_s``.  The node keeps its own
 sliding-window estimate of the heave for the mean and the forward run (same code as the
 estimator node, so the same numbers).
 """
@@ -66,6 +74,7 @@ class SimulatorNode(Node):
             min_harmonic_fraction=c.declare(self, "min_harmonic_fraction", d.min_harmonic_fraction,
                                             "auto: harmonic when its variance share >= this [-]",
                                             read_only=True),
+            fatigue=c.declare_fatigue(self),
         )
         self.config = MonitorConfig(**kw)
         rate = c.declare(self, "state_rate_hz", 2.0, "RiserState publication rate [Hz]",
@@ -83,20 +92,33 @@ class SimulatorNode(Node):
             eq_grid, note = load_equilibrium(self.params, eq_path)
             if eq_grid is None:
                 self.get_logger().info(f"no equilibrium map for the look-ahead ({note})")
-        self.sim = SimulatorStage(self.params, self.config, eq_grid)
+        ns = self.get_namespace().strip("/").replace("/", "_") or "riser"
+        self.sim = SimulatorStage(self.params, self.config, eq_grid, fatigue_store_name=ns)
         self.estimator = EstimatorStage(est_cfg, 1.0)
         self.pub = self.create_publisher(conversions.RiserStateMsg, c.STATE_TOPIC, c.reliable_qos())
         self.marker_pub = self.create_publisher(MarkerArray, c.MARKER_TOPIC, c.reliable_qos(1))
+        self.fatigue_pub = self.create_publisher(conversions.FatigueMsg, c.FATIGUE_TOPIC,
+                                                 c.reliable_qos())
         if input_type == "pointstamped":
             self.create_subscription(PointStamped, c.HEAVE_TOPIC, self._on_point, c.sensor_qos())
         else:
             self.create_subscription(Float64, c.HEAVE_TOPIC, self._on_float, c.sensor_qos())
         self.create_timer(1.0 / rate, self._on_timer)
+        self.received = 0                 # heave messages taken (tests)
         self.advance_cpu_s = 0.0          # wall time spent in the model (bench: real-time margin)
         self.advanced_s = 0.0             # simulated seconds
         self.get_logger().info(
             f"simulator: S = {self.config.segments}, dt = {self.sim.sim.dt_s * 1e3:.2f} ms, "
             f"states at {rate:g} Hz, look-ahead {self.sim.lookahead_mode}")
+        fat = self.sim.fatigue
+        if fat is not None:
+            ctr = fat.counter
+            self.get_logger().info(
+                f"fatigue: {self.config.fatigue.sn_curve}, SCF {self.config.fatigue.scf:g}, "
+                f"store {fat.store_path} ("
+                + (f"resumed: max damage {float(ctr.total_damage().max()):.3g}, "
+                   f"{ctr.counted_s:.0f} s counted, last stamp {ctr.last_stamp_s:.1f}"
+                   if ctr.resumed else "new") + ")")
 
     def _on_point(self, msg: PointStamped) -> None:
         self._push(*conversions.heave_from_point_stamped(msg))
@@ -105,6 +127,7 @@ class SimulatorNode(Node):
         self._push(self.get_clock().now().nanoseconds * 1e-9, float(msg.data))
 
     def _push(self, t_s: float, h_m: float) -> None:
+        self.received += 1
         accepted = self.estimator.push(t_s, h_m)
         if accepted:
             self.sim.add_samples(accepted)
@@ -124,10 +147,22 @@ class SimulatorNode(Node):
             return
         self.advanced_s += self.sim.sim.time_s - before
         self.pub.publish(conversions.state_to_msg(state, self.frame_id))
+        fat = self.sim.pop_fatigue()
+        if fat is not None:
+            self.fatigue_pub.publish(conversions.fatigue_to_msg(fat, self.frame_id))
         if self.markers:
             self.marker_pub.publish(conversions.state_to_markers(
                 state, self.params.yield_stress_pa, self.frame_id,
                 deflection_scale=self.marker_scale))
+
+
+    def destroy_node(self):
+        """Count and commit the fatigue simulated so far, close the store, then destroy."""
+        try:
+            self.sim.close()
+        except Exception as exc:   # never lose the node's shutdown over the store
+            self.get_logger().error(f"fatigue store not closed cleanly: {exc}")
+        return super().destroy_node()
 
 
 def main(args=None) -> int:

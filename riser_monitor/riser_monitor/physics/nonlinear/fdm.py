@@ -483,14 +483,20 @@ class RiserSimulator:
         n = max(1, int(math.ceil(duration_s / dt_max * (1.0 - 1e-9))))
         return n, duration_s / n
 
-    def advance(self, duration_s: float, heave_m) -> None:
+    def advance(self, duration_s: float, heave_m, *, observer: Callable | None = None,
+                observe_every_s: float = 0.0) -> None:
         """Advance by ``duration_s`` under heave h (positive up, m).
 
         ``heave_m``: a callable h(t_abs_s) -> m (vectorized or scalar), a 1-D array of samples
         equally spaced over [t, t + duration_s] inclusive of both ends (linear interpolation),
         or a single number (held constant).
+
+        ``observer``: called as ``observer(self)`` every ``observe_every_s`` (rounded to whole
+        steps, at least one) and at the chunk's end, with the state at that instant (the
+        fatigue stage samples the stress this way).  The steps are the same as without an
+        observer (the kernel is only entered once per observation: D(dt/2) D(dt/2) = D(dt)).
         """
-        self._advance(duration_s, heave_m)
+        self._advance(duration_s, heave_m, observer=observer, observe_every_s=observe_every_s)
 
     def advance_recorded(self, duration_s: float, heave_m, probe_depths_m=(), record_every: int = 0,
                          profile_every: int = 0, n_steps: int | None = None):
@@ -504,7 +510,7 @@ class RiserSimulator:
         return self._advance(duration_s, heave_m, probe_depths_m, record_every, profile_every, n_steps)
 
     def _advance(self, duration_s, heave_m, probe_depths_m=(), record_every=0, profile_every=0,
-                 n_steps=None):
+                 n_steps=None, observer=None, observe_every_s=0.0):
         if not (isinstance(duration_s, (int, float, np.floating)) and math.isfinite(duration_s)
                 and duration_s > 0):
             raise ValueError(f"duration_s must be a finite number > 0, got {duration_s!r}")
@@ -542,10 +548,25 @@ class RiserSimulator:
         rec = np.zeros((nrec, 2 * probes.size))
         tdb = np.zeros(nrec)
         prof = np.zeros((nprof, d.segments + 1))
-        self._kernel(self._w, self._v, self._acc, self._x, h, dt, n, d.bend_coef, d.tens_coef,
-                     d.t0_half_n, d.ss_c_sel_t, d.ss_d, d.ss_c_cols, phi, g0, g1, damp_e, damp_q, damp_e2, damp_q2, self._peak_w,
-                     self._peak_curv, self._state, probes, int(record_every), rec,
-                     int(profile_every), prof, tdb, self._e_in)
+        if observer is None:
+            self._kernel(self._w, self._v, self._acc, self._x, h, dt, n, d.bend_coef, d.tens_coef,
+                         d.t0_half_n, d.ss_c_sel_t, d.ss_d, d.ss_c_cols, phi, g0, g1, damp_e, damp_q, damp_e2, damp_q2, self._peak_w,
+                         self._peak_curv, self._state, probes, int(record_every), rec,
+                         int(profile_every), prof, tdb, self._e_in)
+        else:  # observation hook: the same steps, the kernel entered once per observation
+            if record_every or profile_every:
+                raise ValueError("observer and recording cannot be combined")
+            every = max(1, int(round(float(observe_every_s) / dt)))
+            for i0 in range(0, n, every):
+                m = min(every, n - i0)
+                self._kernel(self._w, self._v, self._acc, self._x, h[i0:i0 + m + 1], dt, m,
+                             d.bend_coef, d.tens_coef, d.t0_half_n, d.ss_c_sel_t, d.ss_d,
+                             d.ss_c_cols, phi, g0, g1, damp_e, damp_q, damp_e2, damp_q2,
+                             self._peak_w, self._peak_curv, self._state, probes, 0, rec, 0, prof,
+                             tdb, self._e_in)
+                self.time_s = t0 + dt * (i0 + m)
+                self._heave_now = float(h[i0 + m])
+                observer(self)
         self.time_s = t0 + duration_s
         self._heave_now = float(h[-1])
         if self._state[0] > VALIDITY_SLOPE_SQUARED * d.dz_m**2:
@@ -635,6 +656,12 @@ class RiserSimulator:
     def heave_m(self) -> float:
         """Heave at the current time (last sample used) [m]."""
         return self._heave_now
+
+    @property
+    def axial_state(self) -> np.ndarray:
+        """x of the tension seam's axial state space, T_d = C x + D h at the half nodes (a view:
+        read, do not modify; empty for the inextensible model)."""
+        return self._x
 
     @property
     def dynamic_tension_n(self) -> np.ndarray:

@@ -1,0 +1,147 @@
+"""Fatigue of the simulated riser (issue 15): hot-spot stress from the simulator through its
+observer hook, counted in the monitor chain, published as a FatigueSummary, judged by the
+alarm policy."""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from riser_monitor.monitor.alarm_logic import AlarmPolicy, judge
+from riser_monitor.monitor.chain import MonitorConfig, SimulatorStage
+from riser_monitor.monitor.fatigue import FatigueConfig, FatigueSummary
+from riser_monitor.physics.model.params import RiserParams
+from riser_monitor.physics.nonlinear.fdm import RiserSimulator
+
+INEXT = RiserParams()
+EXT = RiserParams(tension_model="extensible")
+
+
+def drive(stage: SimulatorStage, a_m: float, omega: float, t0: float, t1: float, rate_hz=10.0):
+    """Feed harmonic heave in 1 s chunks as the pipeline does; returns the fatigue summaries."""
+    out = []
+    t = np.arange(t0, t1, 1.0 / rate_hz)
+    for k in range(0, t.size, int(rate_hz)):
+        tb = t[k:k + int(rate_hz)]
+        stage.add_samples(list(zip(tb, a_m * np.sin(omega * tb))))
+        stage.advance()
+        f = stage.pop_fatigue()
+        if f is not None:
+            out.append(f)
+    return out
+
+
+def test_observer_hook_leaves_the_simulation_unchanged():
+    a = RiserSimulator(EXT, segments=100)
+    b = RiserSimulator(EXT, segments=100)
+    seen = []
+
+    def heave(t):
+        return 2.0 * np.sin(1.6 * np.asarray(t))
+
+    for _ in range(5):
+        a.advance(1.0, heave)
+        b.advance(1.0, heave, observer=lambda s: seen.append(s.time_s), observe_every_s=0.1)
+    np.testing.assert_allclose(b.deflection_m, a.deflection_m, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(b.axial_state, a.axial_state, rtol=1e-12, atol=1e-9)
+    assert b.time_s == a.time_s
+    assert len(seen) >= 50 and np.all(np.diff(seen) > 0)
+    assert np.max(np.diff(seen)) <= 0.1 + a.dt_s
+
+
+@pytest.mark.parametrize("params", [INEXT, EXT], ids=["inextensible", "extensible"])
+def test_hot_spot_stress_is_tension_over_area_plus_and_minus_eq_21_bending(params):
+    cfg = MonitorConfig(segments=100, stations=21, lookahead="none",
+                        fatigue=FatigueConfig(scf=1.2))
+    st = SimulatorStage(params, cfg)
+    drive(st, 3.0, 1.6, 0.0, 30.0)
+    sim, f = st.sim, st.fatigue
+    idx = st.station_index
+    hs = f.hot_spot_stress_pa(sim)
+    n = idx.size
+    axial = 1.2 * sim.effective_tension_n[idx] / params.steel_area_m2
+    bend = 1.2 * sim.bending_stress_pa[idx]
+    np.testing.assert_allclose(hs[:n], axial + bend, rtol=1e-12, atol=1e-3)
+    np.testing.assert_allclose(hs[n:], axial - bend, rtol=1e-12, atol=1e-3)
+
+
+def test_chain_counts_damage_that_grows_like_the_stress_range_to_the_slope():
+    """Heave -> T_d = k h (inextensible, a stable point): the axial range 2 k a / A dominates;
+    doubling a on the m = 5 slope multiplies the damage rate by ~2^5 = 32."""
+    rates = {}
+    for a in (0.5, 1.0):
+        cfg = MonitorConfig(segments=100, stations=11, lookahead="none",
+                            fatigue=FatigueConfig(rate_window_s=100.0, count_period_s=5.0))
+        st = SimulatorStage(INEXT, cfg)
+        out = drive(st, a, 1.0, 0.0, 120.0)
+        assert out and isinstance(out[-1], FatigueSummary)
+        last = out[-1]
+        assert last.max_damage > 0 and math.isfinite(last.max_damage_rate_per_year)
+        assert last.damage.shape == last.depth_m.shape == (11,)
+        rates[a] = last.max_damage_rate_per_year
+        # independent estimate: cycles per year x 1 / N(2 k a / A) with the D-cp m = 5 slope
+        rng_mpa = 2 * INEXT.k_n_m * a / INEXT.steel_area_m2 / 1e6
+        per_year = 365.25 * 86400 * 1.0 / (2 * math.pi)
+        expect = per_year / 10 ** (15.606 - 5 * math.log10(rng_mpa))
+        assert last.max_damage_rate_per_year == pytest.approx(expect, rel=0.1)
+    assert rates[1.0] / rates[0.5] == pytest.approx(32.0, rel=0.1)
+
+
+def test_fatigue_rate_above_the_policy_threshold_warns():
+    from riser_monitor.monitor.assessment import StabilityResult
+    from riser_monitor.monitor.heave import HeaveEstimate
+    from riser_monitor.physics.model.regime import AlarmLevel, Regime
+    est = HeaveEstimate(stamp_s=10.0, amplitude_m=1.0, frequency_rad_s=1.0, period_s=6.28,
+                        mean_m=0.0, phase_rad=0.0, significant_amplitude_m=1.0,
+                        peak_frequency_rad_s=1.0, window_s=60.0, sample_count=600,
+                        rejected_count=0, rejected_total=0, sample_rate_hz=10.0, gap_s=0.0,
+                        coverage=1.0, harmonic_fraction=1.0, quality=1.0, valid=True)
+    st = StabilityResult(stamp_s=10.0, amplitude_m=1.0, frequency_rad_s=1.0, max_multiplier=0.5,
+                         growth_rate_per_s=-0.1, stable=True, amplitude_margin_m=2.0,
+                         critical_set_down_m=3.2, static_margin_m=2.2, regime=Regime.STABLE,
+                         map_name="m", map_fingerprint="f", tension_model="inextensible",
+                         outside_map=False)
+    fat = FatigueSummary(stamp_s=10.0, sn_curve="D-cp", stress_concentration_factor=1.0,
+                         design_fatigue_factor=10.0, depth_m=np.array([0.0, 2000.0]),
+                         damage=np.array([1e-3, 2e-3]), damage_rate_per_year=np.array([0.1, 2.0]),
+                         worst_station=1, worst_depth_m=2000.0, max_damage=2e-3,
+                         max_damage_rate_per_year=2.0, remaining_life_years=0.05,
+                         counted_time_s=600.0, store_path=":memory:")
+    policy = AlarmPolicy()
+    ok = judge(policy, 3.8e8, 10.0, est, st, None, 1e6, 10.0)
+    assert ok.level == AlarmLevel.OK
+    v = judge(policy, 3.8e8, 10.0, est, st, None, 1e6, 10.0, fat)
+    assert v.level == AlarmLevel.WARN and "fatigue damage rate 2/year" in v.reason
+    calm = dataclasses.replace(fat, max_damage_rate_per_year=0.5)
+    assert judge(policy, 3.8e8, 10.0, est, st, None, 1e6, 10.0, calm).level == AlarmLevel.OK
+    early = dataclasses.replace(fat, max_damage_rate_per_year=math.nan)
+    assert judge(policy, 3.8e8, 10.0, est, st, None, 1e6, 10.0, early).level == AlarmLevel.OK
+
+
+def test_pipeline_restart_resumes_the_damage_and_skips_replayed_heave(tmp_path):
+    from riser_monitor.monitor.chain import MonitorPipeline
+    from riser_monitor.physics.linear.floquet import stability_map
+    grid = stability_map(INEXT, np.linspace(0.5, 2.0, 4), np.linspace(0.0, 2.0, 3), n_modes=6,
+                         progress=False)
+    cfg = MonitorConfig(segments=100, stations=11, lookahead="none", use_equilibrium_map=False,
+                        fatigue=FatigueConfig(store_path=str(tmp_path), count_period_s=5.0))
+
+    def run(t0, t1):
+        pipe = MonitorPipeline(INEXT, cfg, floquet_map=grid, critical_set_down_m=3.2)
+        t = np.arange(t0, t1, 0.1)
+        out = pipe.run(t, 1.0 * np.sin(1.0 * t))
+        pipe.close()                             # counts what is buffered, commits
+        final = pipe.simulator.fatigue.summary()
+        return [o for o in out if isinstance(o, FatigueSummary)], final
+
+    _, first = run(0.0, 60.0)
+    assert first.max_damage > 0
+    again, final = run(0.0, 60.0)                # the same heave replayed: nothing new
+    assert again and all(f.max_damage == first.max_damage for f in again)
+    assert final.max_damage == first.max_damage and final.counted_time_s == first.counted_time_s
+    _, more = run(60.0, 120.0)                   # new data: counted on
+    assert more.max_damage > 1.5 * first.max_damage
+    assert more.counted_time_s == pytest.approx(first.counted_time_s + 59.9, abs=0.2)
+    assert more.store_path.startswith(str(tmp_path))
