@@ -21,8 +21,12 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
-  <!-- rainflow counting (issue 15): PyPI only, pinned in requirements.txt -->
-  <exec_depend>python3-fatpack-pip</exec_depend>
+  <!-- dask / distributed (analysis seamaps, issue 11): pinned in requirements.txt. rosdistro's
+       rosdep/python.yaml has no python3-dask or python3-distributed key (checked 2026-12), so they
+       are not declared as rosdep keys here; Debian/Ubuntu ship them as python3-dask and
+       python3-distributed. -->
+  <!-- fatpack (rainflow counting, issue 15): pinned in requirements.txt, installed by pip; it has
+       no rosdep key (not in rosdistro's python.yaml, nor packaged by Debian), so none is declared. -->
 
   <test_depend>python3-pytest</test_depend>
 

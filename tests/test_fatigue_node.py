@@ -74,16 +74,18 @@ def test_simulator_publishes_fatigue_and_the_damage_survives_a_restart_and_a_rep
     replay, _ = run(0.0, 60.0)                    # same data again: nothing counted twice
     assert replay.max_damage == pytest.approx(stored.max_damage, rel=1e-12)
     assert replay.counted_time_s == stored.counted_time_s
-    more, _ = run(60.0, 90.0)                     # new data: counted on from the store
+    more, _ = run(60.0, 120.0)                    # new data: counted on from the store
     assert more.max_damage > stored.max_damage
-    assert more.counted_time_s > stored.counted_time_s + 20.0
+    assert more.counted_time_s > stored.counted_time_s + 30.0
 
 
 def _monitor(env, log):
     src = str(Path(__file__).resolve().parents[1] / "riser_monitor")
     code = "import sys; from riser_monitor.nodes.monitor import main; sys.exit(main(sys.argv))"
+    # a 20 s heave window: the simulator starts on the first valid estimate, after ~8 s
     return subprocess.Popen([sys.executable, "-c", code, "--ros-args", "-p",
-                             "fatigue.count_period_s:=2.0"], stdout=log, stderr=subprocess.STDOUT,
+                             "fatigue.count_period_s:=2.0", "-p", "estimator.window_s:=20.0"],
+                            stdout=log, stderr=subprocess.STDOUT,
                             env=dict(env, PYTHONPATH=os.pathsep.join(
                                 [src, env.get("PYTHONPATH", "")])))
 
@@ -108,7 +110,7 @@ def _run_until(env, tmp_path, name, pattern, extra_s=6.0):
 
 def test_embedded_monitor_keeps_its_fatigue_damage_across_ctrl_c_and_start(tmp_path):
     env = dict(os.environ, XDG_STATE_HOME=str(tmp_path / "state"))
-    first = _run_until(env, tmp_path, "first", r"fatigue: D-cp.*\(new\)")
+    first = _run_until(env, tmp_path, "first", r"fatigue: D-cp.*\(new\)", extra_s=20.0)
     store = re.search(r"store (\S+fatigue_riser_\w+\.sqlite)", first).group(1)
     assert store.startswith(str(tmp_path / "state" / "riser_monitor"))
     db = sqlite3.connect(store)

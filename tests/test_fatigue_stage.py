@@ -53,7 +53,7 @@ def test_observer_hook_leaves_the_simulation_unchanged():
 
 @pytest.mark.parametrize("params", [INEXT, EXT], ids=["inextensible", "extensible"])
 def test_hot_spot_stress_is_tension_over_area_plus_and_minus_eq_21_bending(params):
-    cfg = MonitorConfig(segments=100, stations=21, lookahead="none",
+    cfg = MonitorConfig(segments=100, stations=21, lookahead="none", subtract_mean=False,
                         fatigue=FatigueConfig(scf=1.2))
     st = SimulatorStage(params, cfg)
     drive(st, 3.0, 1.6, 0.0, 30.0)
@@ -72,7 +72,7 @@ def test_chain_counts_damage_that_grows_like_the_stress_range_to_the_slope():
     doubling a on the m = 5 slope multiplies the damage rate by ~2^5 = 32."""
     rates = {}
     for a in (0.5, 1.0):
-        cfg = MonitorConfig(segments=100, stations=11, lookahead="none",
+        cfg = MonitorConfig(segments=100, stations=11, lookahead="none", subtract_mean=False,
                             fatigue=FatigueConfig(rate_window_s=100.0, count_period_s=5.0))
         st = SimulatorStage(INEXT, cfg)
         out = drive(st, a, 1.0, 0.0, 120.0)
@@ -112,12 +112,12 @@ def test_fatigue_rate_above_the_policy_threshold_warns():
     policy = AlarmPolicy()
     ok = judge(policy, 3.8e8, 10.0, est, st, None, 1e6, 10.0)
     assert ok.level == AlarmLevel.OK
-    v = judge(policy, 3.8e8, 10.0, est, st, None, 1e6, 10.0, fat)
+    v = judge(policy, 3.8e8, 10.0, est, st, None, 1e6, 10.0, fatigue=fat)
     assert v.level == AlarmLevel.WARN and "fatigue damage rate 2/year" in v.reason
     calm = dataclasses.replace(fat, max_damage_rate_per_year=0.5)
-    assert judge(policy, 3.8e8, 10.0, est, st, None, 1e6, 10.0, calm).level == AlarmLevel.OK
+    assert judge(policy, 3.8e8, 10.0, est, st, None, 1e6, 10.0, fatigue=calm).level == AlarmLevel.OK
     early = dataclasses.replace(fat, max_damage_rate_per_year=math.nan)
-    assert judge(policy, 3.8e8, 10.0, est, st, None, 1e6, 10.0, early).level == AlarmLevel.OK
+    assert judge(policy, 3.8e8, 10.0, est, st, None, 1e6, 10.0, fatigue=early).level == AlarmLevel.OK
 
 
 def test_pipeline_restart_resumes_the_damage_and_skips_replayed_heave(tmp_path):
@@ -125,7 +125,9 @@ def test_pipeline_restart_resumes_the_damage_and_skips_replayed_heave(tmp_path):
     from riser_monitor.physics.linear.floquet import stability_map
     grid = stability_map(INEXT, np.linspace(0.5, 2.0, 4), np.linspace(0.0, 2.0, 3), n_modes=6,
                          progress=False)
+    from riser_monitor.monitor.heave import HeaveEstimatorConfig
     cfg = MonitorConfig(segments=100, stations=11, lookahead="none", use_equilibrium_map=False,
+                        estimator=HeaveEstimatorConfig(window_s=20.0),
                         fatigue=FatigueConfig(store_path=str(tmp_path), count_period_s=5.0))
 
     def run(t0, t1):
@@ -143,5 +145,6 @@ def test_pipeline_restart_resumes_the_damage_and_skips_replayed_heave(tmp_path):
     assert final.max_damage == first.max_damage and final.counted_time_s == first.counted_time_s
     _, more = run(60.0, 120.0)                   # new data: counted on
     assert more.max_damage > 1.5 * first.max_damage
-    assert more.counted_time_s == pytest.approx(first.counted_time_s + 59.9, abs=0.2)
+    # counted on once the new pipeline's simulator runs (after its first valid heave estimate)
+    assert first.counted_time_s + 40.0 < more.counted_time_s <= first.counted_time_s + 60.1
     assert more.store_path.startswith(str(tmp_path))

@@ -13,37 +13,27 @@ positive UP).  This module turns a stream of raw heave samples ``(t_s, h_m)`` in
   and the peak frequency of the band-smoothed periodogram (parabolic refinement);
 * data-quality figures (sample count, rejections, median rate, longest gap, quality).
 
-Sample screening (``HeaveWindow.push``), in this order, every rejection counted by reason:
-
-1. non-finite time or heave (NaN/inf)                                -> ``nonfinite``
-2. ``|h| > max_abs_heave_m`` (physically impossible heave)            -> ``out_of_range``
-3. stamp not later than the newest stamp seen (duplicate/out-of-order) -> ``duplicate`` /
-   ``out_of_order``
-4. spike: ``|h - median| > spike_threshold * 1.4826 MAD`` over the accepted window
-   (robust, Hampel-type) AND a leap there from the last accepted sample of more than half
-   that deviation (a building sea state creeps out of the band, a spike leaps).  A *run* of at most ``max_spike_samples`` suspects followed by a
-   normal sample is rejected; a longer run is a genuine change of sea state, and the
-   suspects are accepted (late, in order).  A sine never trips the test (its largest
-   deviation is 1.41 MAD); Gaussian seas trip it once in ~1e9 samples at the default 6.
+Sample screening (``HeaveWindow.push``) lives in :mod:`.screening`; every rejection is counted
+by reason there.
 
 Rejected samples never enter any fit, so they cannot bias the estimate; gaps only reduce
 coverage and the quality figure.  Everything is deterministic (no clocks, no randomness).
 """
 from __future__ import annotations
 
+import dataclasses
 import math
-from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import minimize_scalar
 
+from .screening import REJECT_REASONS, SampleScreen  # noqa: F401  (re-exported)
+
 #: 3 periods of the lowest frequency of interest (paper Fig. 2: 0.1 rad/s -> 62.8 s) is
 #: 188.5 s; 200 s keeps >= 3 periods there and a Lomb-Scargle resolution 2 pi / T of
 #: 0.031 rad/s, well inside the refinement bracket.
 DEFAULT_WINDOW_S = 200.0
-
-REJECT_REASONS = ("nonfinite", "out_of_range", "duplicate", "out_of_order", "spike")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -59,6 +49,13 @@ class HeaveEstimatorConfig:
     spike_threshold: float = 6.0              # [-] robust z-score above which a sample is suspect
     max_spike_samples: int = 3                # [-] longest run of suspects still called a spike
     min_spike_reference: int = 20             # [-] accepted samples needed before spikes are tested
+    max_heave_rate_m_s: float = 15.0          # [m/s] fastest physical heave (5 m at 2.2 rad/s: 11 m/s)
+    max_heave_accel_m_s2: float = 30.0        # [m/s^2] largest physical heave acceleration (5 m at 2.2 rad/s: 24)
+    heave_noise_m: float = 0.25               # [m] sensor noise allowed on top of the rate/acceleration bounds
+    hampel_window: int = 32                   # [-] accepted samples of the local (Hampel) spike scale
+    hampel_threshold: float = 6.0             # [-] local robust z-score above which a sample is a spike
+    max_stamp_jump_s: float = 5.0             # [s] stamps further ahead are held until confirmed
+    clock_jump_samples: int = 5               # [-] consistent samples that confirm a clock jump
     gap_min_s: float = 1.5                    # [s] a spacing above max(gap_min_s, gap_factor * median dt) is a gap
     gap_factor: float = 5.0                   # [-]
     min_samples: int = 16                     # [-] fewer accepted samples: no estimate
@@ -69,13 +66,16 @@ class HeaveEstimatorConfig:
 
     def __post_init__(self) -> None:
         for name in ("window_s", "min_frequency_rad_s", "max_frequency_rad_s", "oversampling",
-                     "max_abs_heave_m", "spike_threshold", "gap_min_s", "gap_factor"):
+                     "max_abs_heave_m", "spike_threshold", "gap_min_s", "gap_factor",
+                     "max_heave_rate_m_s", "max_heave_accel_m_s2", "heave_noise_m",
+                     "hampel_threshold", "max_stamp_jump_s"):
             v = getattr(self, name)
             if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v) or v <= 0:
                 raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
         if self.max_frequency_rad_s <= self.min_frequency_rad_s:
             raise ValueError("max_frequency_rad_s must exceed min_frequency_rad_s")
-        for name in ("smoothing_bins", "max_spike_samples", "min_spike_reference", "min_samples"):
+        for name in ("smoothing_bins", "max_spike_samples", "min_spike_reference", "min_samples",
+                     "hampel_window", "clock_jump_samples"):
             v = getattr(self, name)
             if not isinstance(v, int) or isinstance(v, bool) or v < 1:
                 raise ValueError(f"{name} must be an integer >= 1, got {v!r}")
@@ -112,6 +112,9 @@ class HeaveEstimate:
     quality: float                    # 0..1
     valid: bool
     reason: str = ""                  # why not valid ("" when valid)
+    age_s: float = 0.0                # data time from the newest accepted sample to the estimate [s]
+    rejected_by_reason: tuple = ()    # ((reason, count since start), ...) of the screening
+    epoch: int = 0                    # screening discontinuities (level steps, clock jumps) so far
 
     def heave_at(self, t_s):
         """The harmonic fit evaluated at absolute time(s) ``t_s`` [m]."""
@@ -252,117 +255,41 @@ def estimate_window(t: np.ndarray, h: np.ndarray, cfg: HeaveEstimatorConfig,
 
 
 @dataclass
-class HeaveWindow:
+class HeaveWindow(SampleScreen):
     """Screened sliding window of heave samples (the stateful part of the estimator).
 
-    ``push(t_s, h_m)`` screens one raw sample and returns the samples that became
-    accepted by it (usually ``[(t, h)]``, ``[]`` when rejected or held as a spike suspect,
-    several when a run of suspects turned out to be a change of sea state).
+    ``push(t_s, h_m)`` screens one raw sample (:class:`.screening.SampleScreen`) and returns
+    the samples that became accepted by it (usually ``[(t, h)]``, ``[]`` when rejected or held
+    as a spike suspect, several when a run of suspects turned out to be a change of sea state).
     ``estimate()`` fits the current window.
     """
 
     config: HeaveEstimatorConfig = field(default_factory=HeaveEstimatorConfig)
 
-    def __post_init__(self):
-        self._t: deque = deque()
-        self._h: deque = deque()
-        self._rejected: deque = deque()          # stamps (or newest stamp) of rejected samples
-        self._suspects: list = []
-        self._newest_t = -math.inf               # newest stamp seen (accepted or suspect)
-        self._robust = (math.nan, math.nan)      # (median, scale) cache
-        self._robust_age = 1 << 30
-        self.rejected_total = 0
-        self.rejected_by_reason = dict.fromkeys(REJECT_REASONS, 0)
-
-    # ---- screening -----------------------------------------------------------
-    def _reject(self, reason: str, t_s: float) -> None:
-        self.rejected_total += 1
-        self.rejected_by_reason[reason] += 1
-        # counted at the newest stamp of the stream, so the record stays in time order
-        self._rejected.append(self._newest_t if math.isfinite(self._newest_t) else -math.inf)
-
-    def _robust_band(self):
-        """(median, 1.4826 MAD) of the accepted window, recomputed every 32 samples."""
-        if self._robust_age >= 32:
-            h = np.fromiter(self._h, float, len(self._h))
-            med = float(np.median(h))
-            mad = float(np.median(np.abs(h - med)))
-            self._robust = (med, 1.4826 * mad)
-            self._robust_age = 0
-        return self._robust
-
-    def _accept(self, t_s: float, h_m: float) -> None:
-        self._t.append(t_s)
-        self._h.append(h_m)
-        self._robust_age += 1
-        self._trim(t_s)
-
-    def _trim(self, newest: float) -> None:
-        start = newest - self.config.window_s
-        while self._t and self._t[0] < start:
-            self._t.popleft()
-            self._h.popleft()
-        while self._rejected and self._rejected[0] < start:
-            self._rejected.popleft()
-
-    def push(self, t_s: float, h_m: float) -> list:
-        """Screen one raw sample; return the list of samples accepted by this call."""
-        t_s, h_m = float(t_s), float(h_m)
-        cfg = self.config
-        if not (math.isfinite(t_s) and math.isfinite(h_m)):
-            self._reject("nonfinite", t_s)
-            return []
-        if abs(h_m) > cfg.max_abs_heave_m:
-            self._reject("out_of_range", t_s)
-            return []
-        if t_s <= self._newest_t:
-            self._reject("duplicate" if t_s == self._newest_t else "out_of_order", t_s)
-            return []
-        self._newest_t = t_s
-        suspect = False
-        if len(self._h) >= cfg.min_spike_reference:
-            med, scale = self._robust_band()
-            scale = max(scale, 1e-6)
-            dev = abs(h_m - med)
-            # outside the robust band AND jumped there in one step from the last accepted
-            # sample (a growing sea state creeps out of the band; a spike leaps)
-            suspect = dev > cfg.spike_threshold * scale and abs(h_m - self._h[-1]) > 0.5 * dev
-        if suspect:
-            self._suspects.append((t_s, h_m))
-            if len(self._suspects) <= cfg.max_spike_samples:
-                return []
-            # a long run is a real change of sea state: accept the run in order
-            run, self._suspects = self._suspects, []
-            for t, h in run:
-                self._accept(t, h)
-            self._robust_age = 1 << 30
-            return run
-        for t, _ in self._suspects:
-            self._reject("spike", t)
-        self._suspects = []
-        self._accept(t_s, h_m)
-        return [(t_s, h_m)]
-
-    # ---- queries -------------------------------------------------------------
-    @property
-    def newest_stamp_s(self) -> float:
-        return self._newest_t
-
-    @property
-    def sample_count(self) -> int:
-        return len(self._t)
-
-    def samples(self):
-        """Accepted samples in the window as two arrays (t [s], h [m])."""
-        return (np.fromiter(self._t, float, len(self._t)),
-                np.fromiter(self._h, float, len(self._h)))
-
     def estimate(self, now_s: float | None = None) -> HeaveEstimate:
         """Fit the window. With ``now_s`` (a clock ahead of the newest sample) the window
         is first slid to end at ``now_s``, so a sensor that stops drains the window."""
+        newest = self.newest_accepted_s
         if now_s is not None and math.isfinite(now_s):
             self._trim(max(now_s, self._newest_t))
         t, h = self.samples()
         est = estimate_window(t, h, self.config, rejected_count=len(self._rejected),
                               rejected_total=self.rejected_total)
-        return est
+        return self.annotate(est, now_s, newest)
+
+    def annotate(self, est: HeaveEstimate, now_s: float | None, newest_s: float) -> HeaveEstimate:
+        """The estimate with the screening's figures: age, rejections by reason, stamp faults
+        and the latest discontinuity in the reason."""
+        age = 0.0
+        if now_s is not None and math.isfinite(now_s) and math.isfinite(newest_s):
+            age = max(0.0, now_s - newest_s)
+        notes = [est.reason] if est.reason else []
+        stamp = self.stamp_note()
+        if stamp:
+            notes.append("stamps: " + stamp)
+        if self.discontinuities and est.sample_count and \
+                est.stamp_s - self.discontinuities[-1][0] < self.config.window_s and not est.valid:
+            t_d, why = self.discontinuities[-1]
+            notes.append(f"{why} at {t_d:.1f} s: re-estimating")
+        return dataclasses.replace(est, age_s=age, rejected_by_reason=self.rejected_counts(),
+                                   epoch=self.epoch, reason="; ".join(notes))
