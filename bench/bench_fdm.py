@@ -8,6 +8,13 @@ of one Fig. 4 panel (22 x 21 points, S = 400, 2 workers), measured on a subset o
 grid and extrapolated (``--panel-fraction 1`` runs the whole panel).
 
     PYTHONPATH=riser_monitor .venv/bin/python bench/bench_fdm.py [--repeats 5] [--panel-fraction 0.15]
+        [--baseline-fdm FILE]
+
+``--baseline-fdm FILE``: also time another version of ``fdm.py`` (e.g. the kernel before a
+change: ``git show <commit>:riser_monitor/riser_monitor/physics/nonlinear/fdm.py > /tmp/fdm_old.py``)
+in the same process, interleaved with ours, and check that both give the same state.  Times
+are CPU seconds of this process (``time.process_time``) as well as wall seconds: on the shared
+machine the wall clock measures the other sessions' load as much as the code.
 """
 from __future__ import annotations
 
@@ -32,6 +39,7 @@ def main(argv=None) -> int:
     ap.add_argument("--baseline-seconds", type=float, default=20.0, help="simulated time of the baseline")
     ap.add_argument("--panel-fraction", type=float, default=0.15, help="share of the 22 x 21 panel to time")
     ap.add_argument("--no-panel", action="store_true")
+    ap.add_argument("--baseline-fdm", type=Path, default=None, help="another fdm.py to time beside ours")
     args = ap.parse_args(argv)
 
     p = RiserParams()
@@ -53,6 +61,40 @@ def main(argv=None) -> int:
     base_x = args.baseline_seconds / base_wall
     print(f"baseline solve_ivp RK45 rtol 1e-6, S={S}: {args.baseline_seconds:.0f} s simulated in "
           f"{base_wall:.2f} s -> {base_x:.0f}x real time (nfev {sol.nfev})")
+
+    if args.baseline_fdm is not None:
+        import importlib.util
+        spec = importlib.util.spec_from_file_location("riser_monitor.physics.nonlinear._fdm_baseline",
+                                                      args.baseline_fdm)
+        old = importlib.util.module_from_spec(spec)
+        sys.modules[spec.name] = old          # dataclasses look their module up while defining
+        spec.loader.exec_module(old)
+        old.compile_kernel()
+        for S in (400, 800):
+            cpu = {"baseline": [], "ours": []}
+            state = {}
+            for _ in range(args.repeats):
+                for name, mod in (("baseline", old), ("ours", fdm)):
+                    sim = mod.RiserSimulator(p, S)
+                    sim.advance(1.0, h)
+                    t = time.process_time()
+                    sim.advance(args.sim_seconds, h)
+                    cpu[name].append(time.process_time() - t)
+                    state[name] = sim.deflection_m
+            mb, mo = statistics.median(cpu["baseline"]), statistics.median(cpu["ours"])
+            same = float(np.max(np.abs(state["baseline"] - state["ours"])))
+            print(f"kernel A/B S={S}, {args.sim_seconds:.0f} s simulated, CPU s median of {args.repeats}: "
+                  f"baseline {mb:.3f} s ({args.sim_seconds / mb:.0f}x real time per CPU s), ours {mo:.3f} s "
+                  f"({args.sim_seconds / mo:.0f}x); ours / baseline speed {mb / mo:.2f}; max |w| difference {same:.1e} m")
+        for chunk in (0.1, 1.0):
+            for name, mod in (("baseline", old), ("ours", fdm)):
+                sim = mod.RiserSimulator(p, 400)
+                sim.advance(1.0, h)
+                t = time.process_time()
+                for _ in range(int(round(20.0 / chunk))):
+                    sim.advance(chunk, h)
+                el = time.process_time() - t
+                print(f"chunks of {chunk} s, S=400, {name}: {20.0 / el:.0f}x real time per CPU s")
 
     results = {}
     for S in (200, 400, 800):

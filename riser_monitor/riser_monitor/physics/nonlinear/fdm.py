@@ -70,6 +70,7 @@ VALIDITY_SLOPE_SQUARED = 0.2
 DEFAULT_INITIAL_AMPLITUDE = 0.01
 
 SCHEMES: dict[str, type] = {}
+_NO_PROBES = np.zeros(0, dtype=np.int64)
 
 
 def add_scheme(name: str):
@@ -267,6 +268,10 @@ def _verlet_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, csel, ssd, cols, 
     slope2max = state[0]
     half = 0.5 * dt
     s2now = state[1]
+    # max of (w_{j+1} - w_j)^2 over the chunk per half node: an elementwise maximum vectorizes,
+    # a per-step max reduction over the riser does not (it cost ~25 % of the step); the
+    # maxima are the same numbers
+    peak_s2 = np.zeros(S)
     for i in range(nsteps):
         de = damp_e if i == 0 else damp_e2
         dq = damp_q if i == 0 else damp_q2
@@ -308,14 +313,12 @@ def _verlet_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, csel, ssd, cols, 
             v[j] += half * acc[j]
             peak_w[j] = max(peak_w[j], abs(w[j]))
             peak_curv[j] = max(peak_curv[j], abs(w[j + 1] - 2.0 * w[j] + w[j - 1]))
-        s2now = 0.0
         for j in range(S):
             d = w[j + 1] - w[j]
             d2 = d * d
-            s2now = max(s2now, d2)
+            peak_s2[j] = max(peak_s2[j], d2)
             e_in[j] += 0.5 * (th[j] - thp[j]) * d2
             thp[j] = th[j]
-        slope2max = max(slope2max, s2now)
         if rec_every > 0 and (i + 1) % rec_every == 0 and nrec < rec_out.shape[0]:
             npr = probes.shape[0]
             for p in range(npr):
@@ -331,15 +334,39 @@ def _verlet_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, csel, ssd, cols, 
     # closing half drag flow: v at the chunk's end time
     for j in range(1, S):
         v[j] = v[j] * damp_e / (1.0 + damp_q * abs(v[j]))
+    if nsteps > 0:
+        s2now = 0.0
+        for j in range(S):
+            d = w[j + 1] - w[j]
+            s2now = max(s2now, d * d)
+            slope2max = max(slope2max, peak_s2[j])
     state[0] = slope2max
     state[1] = s2now
     return slope2max
 
 
+def _acceleration_py(w, th, b4, tc, acc):
+    """a(w, t) / M at the interior nodes into ``acc`` (the kernel's force, the formula of
+    ``reference_acceleration``, same operation order); ends stay 0."""
+    S = w.shape[0] - 1
+    acc[0] = 0.0
+    acc[S] = 0.0
+    acc[1] = (-b4 * (-w[1] - 4.0 * w[0] + 6.0 * w[1] - 4.0 * w[2] + w[3])
+              + tc * (th[1] * (w[2] - w[1]) - th[0] * (w[1] - w[0])))
+    for j in range(2, S - 1):
+        acc[j] = (-b4 * (w[j - 2] - 4.0 * w[j - 1] + 6.0 * w[j] - 4.0 * w[j + 1] + w[j + 2])
+                  + tc * (th[j] * (w[j + 1] - w[j]) - th[j - 1] * (w[j] - w[j - 1])))
+    k = S - 1
+    acc[k] = (-b4 * (w[k - 2] - 4.0 * w[k - 1] + 6.0 * w[k] - 4.0 * w[k + 1] - w[k])
+              + tc * (th[k] * (w[k + 1] - w[k]) - th[k - 1] * (w[k] - w[k - 1])))
+
+
 if _HAVE_NUMBA:
     _verlet_steps_nb = numba.njit(cache=True, fastmath=False)(_verlet_steps_py)
+    _acceleration_nb = numba.njit(cache=True, fastmath=False)(_acceleration_py)
 else:  # pragma: no cover
     _verlet_steps_nb = _verlet_steps_py
+    _acceleration_nb = _acceleration_py
 
 
 @add_scheme("verlet")
@@ -534,9 +561,15 @@ class RiserSimulator:
         damp_e2 = math.exp(-c * dt)
         damp_q2 = q * (1.0 - damp_e2) / c if c > 0 else q * dt
         # force at the current state with this chunk's first heave sample
-        self._acc[:] = reference_acceleration(d, self._w, d.tension_half_n(self._x, float(h[0])))
-        probes = np.array([int(round(zd / d.dz_m)) for zd in probe_depths_m], dtype=np.int64)
-        probes = np.clip(probes, 0, d.segments)
+        # (compiled: in numpy this and the probe set-up cost ~1 ms per call, which made 0.1 s
+        # chunks run 6x slower than long ones; bench/bench_fdm.py reports the chunk speeds)
+        _acceleration_nb(self._w, d.tension_half_n(self._x, float(h[0])), d.bend_coef, d.tens_coef,
+                         self._acc)
+        if len(probe_depths_m):
+            probes = np.array([min(max(int(round(zd / d.dz_m)), 0), d.segments)
+                               for zd in probe_depths_m], dtype=np.int64)
+        else:
+            probes = _NO_PROBES
         nrec = n // record_every if record_every > 0 else 0
         nprof = n // profile_every if profile_every > 0 else 0
         rec = np.zeros((nrec, 2 * probes.size))
