@@ -45,41 +45,55 @@ def plot_sea_map(sea_map: SeaMap, img_dir, name: str | None = None) -> list[str]
     hs, tp = sea_map.hs_m, sea_map.tp_s
     verdict = floquet_verdict(sea_map)
     panels = [
-        ("p_buckling", "P(local-buckling event within T)", "viridis", (0, 1), 1.0),
-        ("p_yield", "P(max stress > yield within T)", "viridis", (0, 1), 1.0),
-        ("stress_q50_pa", "median max |sigma_b| [MPa]", "magma_r", None, 1e-6),
-        ("stress_q99_pa", "99 % max |sigma_b| [MPa]", "magma_r", None, 1e-6),
+        ("p_buckling", "P(local-buckling event within T)"),
+        ("p_yield", "P(max stress > yield within T)"),
+        ("stress_q50_pa", "median of max |sigma_b| within T [MPa]"),
+        ("stress_q99_pa", "99 % quantile of max |sigma_b| within T [MPa]"),
     ]
-    fig, axes = plt.subplots(1, 4, figsize=(20, 4.4), squeeze=False)
+    stress_cap_mpa = 1000.0
+    fig, axes = plt.subplots(1, 4, figsize=(21, 4.8), squeeze=False)
     tt, hh = np.meshgrid(tp, hs)
-    for ax, (var, title, cmap, lim, scale) in zip(axes[0], panels):
-        data = v[var] * scale
-        kw = {"vmin": lim[0], "vmax": lim[1]} if lim else {"vmin": 0.0}
-        pcm = ax.pcolormesh(tp, hs, data, shading="nearest", cmap=cmap, **kw)
-        fig.colorbar(pcm, ax=ax)
-        if var.startswith("p_"):
-            lo, hi = v[f"{var}_exact_low"], v[f"{var}_exact_high"]
-            for i in range(hs.size):
-                for j in range(tp.size):
-                    if v["done"][i, j]:
-                        ax.text(tp[j], hs[i], f"{data[i, j]:.2f}\n[{lo[i, j]:.2f},{hi[i, j]:.2f}]",
-                                ha="center", va="center", fontsize=6,
-                                color="w" if data[i, j] < 0.5 else "k")
-        elif var == "stress_q50_pa" or var == "stress_q99_pa":
-            ax.contour(tp, hs, v[var], levels=[p.yield_stress_pa], colors="c", linewidths=1.2)
+    # markers sit in the cells' upper corners, clear of the numbers
+    dtp = 0.33 * float(np.min(np.diff(tp)))
+    dhs = 0.33 * float(np.min(np.diff(hs)))
+    invalid = (v["p_validity"] >= 0.5) & (v["done"] == 1)
+    for ax, (var, title) in zip(axes[0], panels):
+        prob = var.startswith("p_")
+        data = v[var] if prob else v[var] * 1e-6
+        if prob:
+            pcm = ax.pcolormesh(tp, hs, data, shading="nearest", cmap="viridis", vmin=0.0, vmax=1.0)
+        else:
+            pcm = ax.pcolormesh(tp, hs, np.minimum(data, stress_cap_mpa), shading="nearest", cmap="magma_r",
+                                vmin=0.0, vmax=stress_cap_mpa)
+        fig.colorbar(pcm, ax=ax, label="" if prob else f"MPa (clipped at {stress_cap_mpa:.0f}; yield 380)")
+        for i in range(hs.size):
+            for j in range(tp.size):
+                if not v["done"][i, j]:
+                    continue
+                if prob:
+                    txt = f"{data[i, j]:.2f}\n[{v[var + '_exact_low'][i, j]:.2f},{v[var + '_exact_high'][i, j]:.2f}]"
+                    dark = data[i, j] < 0.5
+                else:
+                    txt = f"{data[i, j]:.3g}" if data[i, j] < stress_cap_mpa else f">{stress_cap_mpa:.0f}"
+                    dark = data[i, j] > 0.5 * stress_cap_mpa
+                ax.text(tp[j], hs[i], txt, ha="center", va="center", fontsize=6, color="w" if dark else "k")
         if verdict is not None:
             un, out = verdict
-            ax.plot(tt[un & ~out], hh[un & ~out], "wx", ms=7, mew=1.5, label="harmonic equivalent Floquet-unstable")
-            ax.plot(tt[out], hh[out], "w.", ms=4, label="harmonic equivalent outside the Floquet map")
+            ax.plot(tt[un & ~out] + dtp, hh[un & ~out] + dhs, "x", color="tab:cyan", ms=6, mew=1.5,
+                    label="harmonic equivalent (a = Hs/2, Omega = 2 pi/Tp) Floquet-unstable")
+            ax.plot(tt[out] + dtp, hh[out] + dhs, ".", color="tab:cyan", ms=5, label="harmonic equivalent outside the Floquet map")
+        ax.plot(tt[invalid] - dtp, hh[invalid] + dhs, "o", mfc="tab:red", mec="tab:red", ms=4,
+                label="(dw/dz)^2 > 0.2 in >= half the realizations: outside the model")
         ax.plot(tt[v["done"] == 0], hh[v["done"] == 0], "rs", mfc="none", ms=8, label="not computed")
         ax.set_xlabel("Tp [s]")
         ax.set_ylabel("Hs of the heave [m]")
         ax.set_title(title, fontsize=9)
-    axes[0][0].legend(loc="upper right", fontsize=6)
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=4, fontsize=7)
     fig.suptitle(f"random heave, JONSWAP gamma = {md.get('gamma')}, R = {md.get('realizations')}, "
                  f"T = {float(md.get('horizon_s', 0)):.0f} s, S = {md.get('segments')}, A1 = {p.a1:g}, "
-                 f"{p.tension_model}; cyan: yield 380 MPa; probabilities with 95 % exact intervals", fontsize=9)
-    fig.tight_layout()
+                 f"{p.tension_model}; probabilities with 95 % Clopper-Pearson intervals", fontsize=9)
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
     out = img_dir / (name or f"seamap_A1_{p.a1:.0f}_{p.tension_model}_S{md.get('segments')}.png")
     fig.savefig(out, dpi=100)
     plt.close(fig)

@@ -21,9 +21,9 @@ simulator's running maxima are read and restarted, which gives
 * max |sigma_b| (eq. 21) over the riser and T, and where; max |w| and where;
 * time with (dw/dz)^2 > 0.2 (the model's validity limit, section 4.1): the summed duration of
   the waves in which the limit was exceeded (resolution: one wave, an upper bound);
-* troughs beyond a_cr: waves whose trough depth exceeds the static buckling set-down at the
-  wave's frequency (the frozen operator with T_0 - k a |g(z, omega)| has a negative
-  eigenvalue; 3.214 m for the Table 1 riser, inextensible);
+* troughs beyond a_cr: waves whose trough depth exceeds the static buckling set-down a_cr
+  (the frozen operator with T_0 - k a has a negative eigenvalue: 3.214 m for the Table 1
+  riser; the quantity of issue 10's extreme statistics);
 * local-buckling events: waves that meet the regime classifier's local-buckling criterion
   (``classify.classify_regime``, paper sections 4.3 and 6) applied to that wave as one cycle
   of harmonic heave with the wave's trough depth a and period: (a) compression at the sea bed,
@@ -370,7 +370,7 @@ class RealizationResult:
     max_deflection_depth_m: float       # [m]
     validity_exceeded_s: float          # [s] duration of the waves with (dw/dz)^2 > 0.2
     buckling_events: int                # [-] waves meeting the local-buckling criterion
-    troughs_beyond_critical: int        # [-] waves with trough depth > a_cr(omega)
+    troughs_beyond_critical: int        # [-] waves with trough depth > a_cr (static, omega -> 0)
     deepest_trough_m: float             # [m] max over the waves of -min h
     waves: int                          # [-] zero-up-crossing waves (partial ends included)
     heave_std_m: float                  # [m] standard deviation of the realized heave (H_s / 4)
@@ -415,6 +415,7 @@ def run_realization(setup: EnsembleSetup, realization: int) -> RealizationResult
     events = beyond = 0
     deepest = 0.0
     fallback_omega = getattr(setup.spectrum, "peak_frequency_rad_s", 2.0 * math.pi / 10.0)
+    acr_static = wb.critical_set_down_m(0.0)
     for i0, i1 in zip(bounds[:-1], bounds[1:]):
         m = int(i1 - i0)
         if m <= 0:
@@ -430,12 +431,11 @@ def run_realization(setup: EnsembleSetup, realization: int) -> RealizationResult
         deepest = max(deepest, trough)
         if trough <= 0.0:
             continue
+        if trough > acr_static:
+            beyond += 1
         full_wave = i0 > 0 and i1 < n
         omega = 2.0 * math.pi / (m * dt) if full_wave else fallback_omega
-        if trough <= wb.critical_set_down_m(omega):
-            continue
-        beyond += 1
-        if not wb.bed_compression(omega, trough):
+        if trough <= wb.critical_set_down_m(omega) or not wb.bed_compression(omega, trough):
             continue
         work = sim.tension_work_profile_j_m * dz
         total = float(np.sum(work))
