@@ -7,6 +7,7 @@ import signal
 import socket
 import time
 
+import distributed
 import numpy as np
 import pytest
 
@@ -15,8 +16,6 @@ from riser_monitor.maps.sea_maps import (
     SeaMap, SeaMapConfig, generate_sea_maps, load_sea_map, open_store)
 from riser_monitor.maps.store import GridMap, MapMismatchError
 from riser_monitor.physics.model.params import RiserParams
-
-distributed = pytest.importorskip("distributed")
 
 P = RiserParams(a1=13.5e3)
 # small: 2 x 2 cells, 3 realizations of 600 s at S = 60 (about 0.1-0.3 s each)
