@@ -3,8 +3,8 @@
 Baseline (same process, same heave, same chunks): ``SimulatorStage`` without fatigue, S = 400,
 101 stations, the shipped extensible riser, 1 s chunks of 10 Hz heave (what the live node and
 the offline analysis do).  Ours: the same with ``FatigueConfig()`` defaults (stress sampled
-every 0.1 s through the observer hook at 202 hot spots, rainflow every 10 s), store in memory
-and, separately, in an SQLite file (WAL, synchronous FULL, a commit every 60 s).  Repeats are
+every 0.1 s through the observer hook at 202 hot spots, rainflow every 60 s), store in memory,
+in an SQLite file (WAL, synchronous FULL, a commit every 60 s), and counting every 10 s.  Repeats are
 interleaved; medians reported.  Also the parts: one hot-spot sample, one count of 10 s.
 
     PYTHONPATH=riser_monitor .venv/bin/python bench/bench_fatigue.py [--seconds 300] [--repeats 5]
@@ -30,7 +30,8 @@ from riser_monitor.physics.nonlinear.fdm import compile_kernel  # noqa: E402
 
 
 def run(params, fatigue: FatigueConfig, seconds: float, a_m: float, omega: float) -> tuple[float, SimulatorStage]:
-    st = SimulatorStage(params, MonitorConfig(lookahead="none", fatigue=fatigue))
+    st = SimulatorStage(params, MonitorConfig(lookahead="none", subtract_mean=False,
+                                              fatigue=fatigue))
     t = np.arange(0.0, seconds, 0.1)
     h = a_m * np.sin(omega * t)
     st.add_samples(list(zip(t[:10], h[:10])))
@@ -57,7 +58,8 @@ def main(argv=None) -> int:
     tmp = tempfile.mkdtemp(prefix="bench_fatigue_")
     configs = {"simulator only": FatigueConfig(enabled=False),
                "fatigue, store in memory": FatigueConfig(store_path=":memory:"),
-               "fatigue, SQLite file": FatigueConfig(store_path=tmp)}
+               "fatigue, SQLite file": FatigueConfig(store_path=tmp),
+               "fatigue, count every 10 s": FatigueConfig(count_period_s=10.0)}
     walls = {k: [] for k in configs}
     stage = None
     for r in range(args.repeats):
@@ -77,7 +79,7 @@ def main(argv=None) -> int:
         extra = "" if name == "simulator only" else \
             f", fatigue adds {(med - base) / args.seconds * 1e3:.3f} ms per simulated s = " \
             f"{(med - base) / base * 100:.1f} % of the simulator"
-        print(f"  {name:26s} {med:7.3f} s wall ({args.seconds / med:6.0f}x real time, "
+        print(f"  {name:27s} {med:7.3f} s wall ({args.seconds / med:6.0f}x real time, "
               f"{med / args.seconds * 1e3:.3f} ms per simulated s){extra}")
     f = stage.fatigue
     n = 200
@@ -87,7 +89,7 @@ def main(argv=None) -> int:
     block = np.repeat(f.hot_spot_stress_pa(stage.sim)[None, :], 100, axis=0) * \
         (1 + 0.1 * np.sin(1.6 * 0.1 * np.arange(100)))[:, None]
     c.closed = False
-    c.push_block(t0 + 0.1 * np.arange(100), block)
+    c.push_block(t0 + 0.1 * np.arange(100), block)     # 10 s of samples
     w0 = time.perf_counter()
     c.count()
     cnt = time.perf_counter() - w0

@@ -51,7 +51,8 @@ class FatigueConfig:
     mean_stress: str = "none"            # none (welded) | dnv_base_material (section 2.5)
     design_fatigue_factor: float = 10.0  # DFF [-] (DNV-ST-F201 Table 5-9: high safety class)
     sample_period_s: float = 0.1         # [s] stress sampled this often (whole steps)
-    count_period_s: float = 10.0         # [s] data time between counts (and summaries)
+    count_period_s: float = 60.0         # [s] data time between counts (and summaries); the
+    #                                      count is the stage's main cost (bench/bench_fatigue.py)
     commit_interval_s: float = 60.0      # [s] data time between durable commits (loss on SIGKILL)
     rate_window_s: float = 600.0         # [s] window of the damage rate
     store_path: str = ":memory:"         # :memory: = not kept; "" = $XDG_STATE_HOME/riser_monitor
