@@ -265,6 +265,12 @@ def run_nodes(factory, args=None, *, multithreaded=False, on_start=None,
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        if rclpy.ok():
+            raise
+        # Ctrl-C shut the context down while the executor was building its wait set (rclpy's
+        # signal handler races the executor: "RCLError: failed to initialize wait set: the
+        # given context is not valid", seen on ./riser run): a clean stop, not an error
     finally:
         for n in reversed(nodes):
             n.destroy_node()
