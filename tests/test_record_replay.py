@@ -214,6 +214,26 @@ def test_unwritable_output_is_reported_the_node_keeps_running_and_recording_resu
     assert [dec(m.data).point.z for m in r.messages()] == [_heave_msg(i).point.z for i in range(10, 20)]
 
 
+def test_a_full_disk_episode_is_logged_once_and_leaves_no_empty_retry_files(ros, tmp_path):
+    """Issue 17: retries on a disk that stays full must not leave 0-byte files nor repeat the
+    error on every retry (each retry file here is /dev/full: ENOSPC at the first write)."""
+    if not os.path.exists("/dev/full"):
+        pytest.skip("no /dev/full")
+    target = tmp_path / "full.mcap"
+    for name in ("full.mcap", "full_retry1.mcap", "full_retry2.mcap", "full_retry3.mcap"):
+        (tmp_path / name).symlink_to("/dev/full")
+    rec = _recorder(ros, target, flush_period_s=0.05, retry_period_s=0.1, topics=["platform/heave"])
+    # three retries fail on the still-full disk, the fourth file opens
+    assert ros.spin_until(lambda: rec.writer is not None, 10.0), rec.failed_reason
+    assert rec.errors_logged == 1
+    assert sorted(Path(p).name for p in rec.removed_empty) == [
+        "full_retry1.mcap", "full_retry2.mcap", "full_retry3.mcap"]
+    assert not any((tmp_path / f"full_retry{k}.mcap").exists() for k in (1, 2, 3))
+    assert (tmp_path / "full.mcap").is_symlink()          # the first target is the user's: kept
+    rec.close()
+    assert (tmp_path / "full_retry4.mcap").is_file()
+
+
 def test_disk_full_while_recording_keeps_the_process_alive_and_what_was_flushed(ros, tmp_path):
     """A file-size limit (RLIMIT_FSIZE, EFBIG) stands in for a disk that fills up mid-recording."""
     import resource

@@ -8,10 +8,12 @@ it has a publisher, with the QoS adapted to the publishers' offers as ``ros2 bag
 and those offers are written to the channel's ``offered_qos_profiles``.  File format, chunking
 and splitting: :mod:`riser_monitor.bag.writer`.
 
-I/O errors (unwritable path, disk full) are logged once, with the path and the reason, the
-file is abandoned (what was flushed stays readable), messages are counted as dropped, and a
-new bag is tried every ``retry_period_s``: the process, and a monitor hosting this node in
-its executor, keeps running.
+I/O errors (unwritable path, disk full) are logged once per episode (until recording works
+again; the same kind of error on the next retry file is not logged again), with the path and
+the reason, the file is abandoned (what was flushed stays readable), messages are counted as
+dropped, and a new bag is tried every ``retry_period_s``: the process, and a monitor hosting
+this node in its executor, keeps running.  A retry file that got no message (the disk was
+still full) is removed, so a long full-disk episode leaves no trail of empty files.
 
 Use from another process's executor (the monitor)::
 
@@ -133,11 +135,14 @@ class RecorderNode(Node):
         self._subs: dict[str, object] = {}
         self.writer: BagWriter | None = None
         self.failed_reason = ""
+        self._failed_kind = ""
         self.received = 0
         self.written = 0
         self.dropped = 0
         self._retry_at = 0.0
         self._attempt = 0
+        self.errors_logged = 0            # I/O error episodes logged
+        self.removed_empty: list = []     # empty retry files removed
         self._closed = False
         self._open_writer()
         self.create_timer(discovery_period_s, self._discover)
@@ -169,22 +174,43 @@ class RecorderNode(Node):
             if self.failed_reason:
                 self.get_logger().info(f"recording again, to {path}")
             self.failed_reason = ""
+            self._failed_kind = ""
         except (OSError, ValueError) as exc:
             self._fail(path, exc)
 
     def _fail(self, path, exc: Exception) -> None:
         reason = f"{type(exc).__name__}: {exc}"
+        kind = f"{type(exc).__name__} {getattr(exc, 'errno', '')}"   # not the path
+        written = 0
         if self.writer is not None:
+            written = self.writer.message_count
             self.writer.abort()
         self.writer = None
+        if self._attempt > 0 and written == 0:
+            self._remove_empty(path)
         self._attempt += 1
         self._retry_at = time.monotonic() + self.retry_period_s
-        if reason != self.failed_reason:
+        if kind != self._failed_kind:
+            self.errors_logged += 1
             self.get_logger().error(
                 f"recording to {path} stopped: {reason}. Everything flushed before stays "
                 f"readable; messages are dropped until a new bag opens (retry every "
-                f"{self.retry_period_s:g} s). The rest of the process keeps running.")
+                f"{self.retry_period_s:g} s, logged again only once it worked). The rest of "
+                "the process keeps running.")
+        self._failed_kind = kind
         self.failed_reason = reason
+
+    def _remove_empty(self, path) -> None:
+        """Remove a retry file that holds no message (a still-full disk), never a recording."""
+        p = Path(path) if path else None
+        if p is None or not (p.is_symlink() or p.exists()):
+            return
+        try:
+            if p.is_symlink() or not p.is_dir():
+                p.unlink()
+                self.removed_empty.append(str(p))
+        except OSError:
+            pass
 
     # ---------------------------------------------------------------------- topics
     def _discover(self) -> None:
