@@ -283,3 +283,25 @@ def test_rejections_and_age_are_reported_in_the_estimate():
     assert isinstance(est, HeaveEstimate)
     assert dict(est.rejected_by_reason) == {"nonfinite": 1, "rate": 1}
     assert est.age_s == pytest.approx(10.0)
+
+
+def test_heave_at_1000_hz_is_thinned_counted_and_still_warns(floquet_map, critical):
+    """Motion reference units send 100-1000 Hz: the chain thins to max_input_rate_hz (25 Hz)
+    before screening, counts what it thinned and what the stamps say was lost, and judges as
+    at 10 Hz."""
+    t = np.arange(0.0005, 60.0, 0.001)
+    keep = np.ones(t.size, bool)
+    keep[30000:30100] = False                      # 100 samples lost in transport
+    pipe = pipeline(floquet_map, critical)
+    alarms, _ = feed(pipe, t[keep], clean(t[keep]))
+    assert_no_false_alarm(alarms)
+    assert_correct_verdict(alarms[-1])
+    d = pipe.estimator.decimator
+    assert d.received == keep.sum()
+    assert d.lost == 100
+    est = pipe.estimator.latest
+    counts = dict(est.rejected_by_reason)
+    # 39 of every 40 received samples thinned (1 kept per 40 ms bin; counted up to its stamp)
+    assert counts["lost"] == 100
+    assert counts["decimated"] == pytest.approx(0.975 * (est.stamp_s / 0.001 - 100), rel=0.01)
+    assert est.sample_rate_hz == pytest.approx(25.0, rel=0.05)

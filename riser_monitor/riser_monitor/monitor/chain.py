@@ -26,6 +26,7 @@ Usage::
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
 import sys
 from dataclasses import dataclass, field
@@ -39,6 +40,7 @@ from .assessment import (LookAhead, RiserStateSummary, StabilityResult, assess_s
                                  look_ahead_from_map)
 from ..maps.store import GridMap, MapMismatchError
 from .heave import HeaveEstimate, HeaveEstimatorConfig, HeaveWindow, harmonic_share
+from .screening import Decimator
 from ..physics.model.params import RiserParams
 from ..physics.model.regime import Regime
 
@@ -169,12 +171,16 @@ class EstimatorStage:
 
     def __init__(self, config: HeaveEstimatorConfig, period_s: float):
         self.window = HeaveWindow(config)
+        self.decimator = Decimator(config.max_input_rate_hz)
         self.period_s = float(period_s)
         self._next_s = -math.inf
         self.latest: HeaveEstimate | None = None
 
     def push(self, t_s: float, h_m: float) -> list:
-        """Screen a raw sample; returns the samples it made accepted."""
+        """Thin (above max_input_rate_hz) and screen a raw sample; returns the samples it made
+        accepted."""
+        if not self.decimator.push(t_s, h_m):
+            return []
         return self.window.push(t_s, h_m)
 
     def due(self) -> bool:
@@ -182,6 +188,9 @@ class EstimatorStage:
 
     def estimate(self, now_s: float | None = None) -> HeaveEstimate:
         est = self.window.estimate(now_s)
+        extra = self.decimator.counts()
+        if extra:
+            est = dataclasses.replace(est, rejected_by_reason=est.rejected_by_reason + extra)
         base = self.window.newest_stamp_s if now_s is None else max(now_s, self.window.newest_stamp_s)
         self._next_s = base + self.period_s
         if not math.isfinite(est.stamp_s) and math.isfinite(self.window.newest_stamp_s):

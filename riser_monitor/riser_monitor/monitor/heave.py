@@ -57,6 +57,7 @@ class HeaveEstimatorConfig:
     max_stamp_jump_s: float = 5.0             # [s] stamps further ahead are held until confirmed
     clock_jump_samples: int = 5               # [-] consistent samples that confirm a clock jump
     restart_gap_s: float = 20.0               # [s] an outage longer than this restarts the window
+    max_input_rate_hz: float = 25.0           # [Hz] faster heave is thinned to this before screening
     gap_min_s: float = 1.5                    # [s] a spacing above max(gap_min_s, gap_factor * median dt) is a gap
     gap_factor: float = 5.0                   # [-]
     min_samples: int = 16                     # [-] fewer accepted samples: no estimate
@@ -69,7 +70,8 @@ class HeaveEstimatorConfig:
         for name in ("window_s", "min_frequency_rad_s", "max_frequency_rad_s", "oversampling",
                      "max_abs_heave_m", "spike_threshold", "gap_min_s", "gap_factor",
                      "max_heave_rate_m_s", "max_heave_accel_m_s2", "heave_noise_m",
-                     "hampel_threshold", "max_stamp_jump_s", "restart_gap_s"):
+                     "hampel_threshold", "max_stamp_jump_s", "restart_gap_s",
+                     "max_input_rate_hz"):
             v = getattr(self, name)
             if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v) or v <= 0:
                 raise ValueError(f"{name} must be a finite number > 0, got {v!r}")

@@ -382,3 +382,62 @@ class SampleScreen:
             notes.append(f"{len(self._ahead)} samples stamped {self._ahead[0][0] - self._newest_t:.1f}"
                          " s ahead held until the clock jump is confirmed")
         return "; ".join(notes)
+
+
+@dataclass
+class Decimator:
+    """High-rate heave (motion reference units send 100-1000 Hz) thinned before screening.
+
+    The first sample of every ``1 / max_rate_hz`` bin of data time passes at once (no added
+    latency; below ``max_rate_hz`` every sample passes); the others are counted as
+    ``decimated``.  Samples missing from the stream (lost in transport: a stamp gap of k
+    nominal periods, the nominal period the median of the recent spacings) are counted as
+    ``lost``.  Heave lives below 0.5 Hz, so 25 Hz keeps every feature the estimator and the
+    model use, and a node's callback stays cheap at 1000 Hz.
+    """
+
+    max_rate_hz: float = 25.0
+
+    def __post_init__(self):
+        if not (math.isfinite(self.max_rate_hz) and self.max_rate_hz > 0):
+            raise ValueError(f"max_rate_hz must be a finite number > 0, got {self.max_rate_hz!r}")
+        self.bin_s = 1.0 / self.max_rate_hz
+        self.received = 0
+        self.decimated = 0
+        self.lost = 0
+        self._bin_end = -math.inf
+        self._last_t = math.nan
+        self._dts: deque = deque(maxlen=64)
+        self._nominal = math.nan
+        self._age = 0
+
+    def push(self, t_s: float, h_m: float) -> bool:
+        """True when the sample is to be screened, False when it is thinned out."""
+        self.received += 1
+        if not math.isfinite(t_s):
+            return True                                   # the screen counts it
+        newer = not math.isfinite(self._last_t) or t_s > self._last_t
+        if math.isfinite(self._last_t) and t_s > self._last_t:
+            dt = t_s - self._last_t
+            if math.isfinite(self._nominal) and dt > 1.5 * self._nominal:
+                self.lost += int(round(dt / self._nominal)) - 1
+            else:
+                self._dts.append(dt)
+                self._age += 1
+                if self._age >= 16 or not math.isfinite(self._nominal) and len(self._dts) >= 8:
+                    self._nominal = float(np.median(np.fromiter(self._dts, float, len(self._dts))))
+                    self._age = 0
+        if newer:
+            self._last_t = t_s
+        else:
+            return True                                   # duplicate / out of order: screened
+        if self._bin_end - self.bin_s < t_s < self._bin_end and math.isfinite(h_m):
+            self.decimated += 1
+            return False
+        if t_s >= self._bin_end:
+            self._bin_end = t_s + self.bin_s
+        return True
+
+    def counts(self) -> tuple:
+        """(('decimated', n), ('lost', n)) of the non-zero ones."""
+        return tuple((k, v) for k, v in (("decimated", self.decimated), ("lost", self.lost)) if v)

@@ -33,7 +33,7 @@ class HeaveEstimatorNode(Node):
                                     "heave message type on platform/heave",
                                     read_only=True, choices=c.INPUT_TYPES)
         self.frame_id = c.declare(self, "frame_id", "platform", "frame_id of the published estimates", read_only=True)
-        depth = c.declare(self, "heave_qos_depth", 50, "history depth of the heave subscription",
+        depth = c.declare(self, "heave_qos_depth", 500, "history depth of the heave subscription",
                           read_only=True, int_range=(1, 10000))
         self.stage = EstimatorStage(self.config, self.period_s)
         self._received_at = math.nan     # node-clock seconds when the newest accepted sample came

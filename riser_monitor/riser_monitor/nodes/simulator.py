@@ -100,9 +100,9 @@ class SimulatorNode(Node):
         self.fatigue_pub = self.create_publisher(conversions.FatigueMsg, c.FATIGUE_TOPIC,
                                                  c.reliable_qos())
         if input_type == "pointstamped":
-            self.create_subscription(PointStamped, c.HEAVE_TOPIC, self._on_point, c.sensor_qos())
+            self.create_subscription(PointStamped, c.HEAVE_TOPIC, self._on_point, c.sensor_qos(500))
         else:
-            self.create_subscription(Float64, c.HEAVE_TOPIC, self._on_float, c.sensor_qos())
+            self.create_subscription(Float64, c.HEAVE_TOPIC, self._on_float, c.sensor_qos(500))
         self.create_timer(1.0 / rate, self._on_timer)
         self.received = 0                 # heave messages taken (tests)
         self.advance_cpu_s = 0.0          # wall time spent in the model (bench: real-time margin)
