@@ -325,8 +325,11 @@ def test_estimator_accepts_plain_float64_heave(ros):
     assert ros.wait_for_subscribers(pub, 1, timeout_s=10.0)
     for i in range(30):
         before = node.received
-        pub.publish(Float64(data=0.1 * i if i != 13 else math.nan))
+        pub.publish(Float64(data=0.01 * i if i != 13 else math.nan))   # 1 cm steps: physical
         assert ros.spin_until(lambda: node.received > before, timeout_s=5.0)
-    assert ros.spin_until(lambda: got and got[-1].sample_count + got[-1].rejected_total == 30,
-                          timeout_s=5.0)
+    def thinned(m):      # samples arriving faster than estimator.max_input_rate_hz are thinned
+        return dict(zip(m.rejected_reasons, m.rejected_counts)).get("decimated", 0)
+
+    assert ros.spin_until(lambda: got and got[-1].sample_count + got[-1].rejected_total
+                          + thinned(got[-1]) == 30, timeout_s=5.0), got[-1] if got else None
     assert got[-1].rejected_total == 1                   # the NaN; stamps came from the node clock

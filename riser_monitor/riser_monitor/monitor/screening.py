@@ -388,9 +388,10 @@ class SampleScreen:
 class Decimator:
     """High-rate heave (motion reference units send 100-1000 Hz) thinned before screening.
 
-    The first sample of every ``1 / max_rate_hz`` bin of data time passes at once (no added
-    latency; below ``max_rate_hz`` every sample passes); the others are counted as
-    ``decimated``.  Samples missing from the stream (lost in transport: a stamp gap of k
+    When the stream is faster than ``max_rate_hz`` (the median of its recent spacings is
+    shorter than ``1 / max_rate_hz``), the first sample of every ``1 / max_rate_hz`` bin of
+    data time passes at once (no added latency) and the others are counted as ``decimated``;
+    a slower stream passes whole (so bad samples between good ones are still screened).  Samples missing from the stream (lost in transport: a stamp gap of k
     nominal periods, the nominal period the median of the recent spacings) are counted as
     ``lost``.  Heave lives below 0.5 Hz, so 25 Hz keeps every feature the estimator and the
     model use, and a node's callback stays cheap at 1000 Hz.
@@ -431,7 +432,8 @@ class Decimator:
             self._last_t = t_s
         else:
             return True                                   # duplicate / out of order: screened
-        if self._bin_end - self.bin_s < t_s < self._bin_end and math.isfinite(h_m):
+        fast = math.isfinite(self._nominal) and self._nominal < self.bin_s
+        if fast and self._bin_end - self.bin_s < t_s < self._bin_end and math.isfinite(h_m):
             self.decimated += 1
             return False
         if t_s >= self._bin_end:
