@@ -192,9 +192,15 @@ def test_bias_step_mid_run_is_stale_with_its_reason_then_warns_again(floquet_map
     assert max(abs(s.heave_m) for s in states) < A_M + 0.1
 
 
+@pytest.mark.parametrize("outage_s, recovery_s, holds", [
+    (15.0, RESUME_RECOVERY_S, 0),     # < restart_gap_s and max_bridge_s: bridged, window kept
+    (60.0, RESTART_RECOVERY_S, 1),    # > both: the model is held, the window restarts
+])
 def test_outage_is_one_stale_episode_and_the_resumption_is_no_load(floquet_map, critical,
-                                                                  clean_run):
-    gap = (T > 120.0) & (T < 180.0)
+                                                                  clean_run, outage_s,
+                                                                  recovery_s, holds):
+    end_s = 120.0 + outage_s
+    gap = (T > 120.0) & (T < end_s)
     pipe = pipeline(floquet_map, critical)
     alarms, states = feed(pipe, T[~gap], clean(T[~gap]))
     assert_no_false_alarm(alarms)
@@ -206,10 +212,10 @@ def test_outage_is_one_stale_episode_and_the_resumption_is_no_load(floquet_map, 
     assert "no heave for" in tr[2][2]
     # an outage longer than restart_gap_s restarts the window (a fit across a long hole is
     # not trustworthy): the verdict returns once the new window is valid
-    assert tr[3][0] - 180.0 <= RESTART_RECOVERY_S
+    assert tr[3][0] - end_s <= recovery_s
     assert_correct_verdict(alarms[-1])
-    # the model was held, then ramped: the resumption is no load
-    assert pipe.simulator.holds == 1
+    # a long outage: the model was held, then ramped; either way the resumption is no load
+    assert pipe.simulator.holds == holds
     clean_peak = max(s.max_bending_stress_pa for s in clean_run[1])
     assert max(s.max_bending_stress_pa for s in states) < 1.2 * clean_peak
 
