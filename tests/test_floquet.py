@@ -166,3 +166,24 @@ def test_depth_varying_tension_model_goes_through_the_seam():
     ref = floquet.max_multiplier(p, 1.6, 3.0, 6, method="reference", system=system)
     assert fast.tension_model == "extensible"
     assert fast.max_multiplier == pytest.approx(ref.max_multiplier, rel=1e-7)
+
+
+def test_linearized_fd_floquet_agrees_with_the_modal_one_where_the_modes_suffice():
+    """Floquet of the linearized finite-difference system (no truncation, S = 400) against the
+    Galerkin system (N = 16): the Fig. 6 resonance and a stable point, within 0.5 %."""
+    from riser_monitor.physics.linear.fd_floquet import fd_max_multiplier
+    p = RiserParams()
+    for om, a in ((1.6, 3.0), (1.0, 1.0)):
+        fd = fd_max_multiplier(p, om, a, 400)
+        modal = floquet.max_multiplier(p, om, a).max_multiplier
+        assert fd.converged and fd.max_multiplier == pytest.approx(modal, rel=5e-3)
+
+
+def test_linearized_fd_floquet_sees_the_local_buckling_instability_that_16_modes_miss():
+    """a = 4 m > a_cr, Omega = 0.2 rad/s: the FD system is unstable (|mu| ~ 1.18), N = 16 says
+    stable (0.58): the default modal map is a lower bound on instability there (issue 12)."""
+    from riser_monitor.physics.linear.fd_floquet import fd_max_multiplier
+    p = RiserParams()
+    fd = fd_max_multiplier(p, 0.2, 4.0, 400)
+    assert fd.converged and not fd.stable and fd.max_multiplier > 1.1
+    assert floquet.max_multiplier(p, 0.2, 4.0).max_multiplier < 1.0

@@ -33,11 +33,14 @@ of whole windows (at least 2 each); the run is
   larger than the within-block scatter, and a turning envelope (decay of the initial shape,
   then growth, the case of issue 12) as a middle block off the outer two;
 * *decayed* when P_k < ``decay_tol_m`` and P_k < P_{k-1}, and the Floquet multiplier does not
-  say the straight riser is unstable (a growing mode may still be hidden below the tolerance);
+  say the straight riser is unstable (a growing mode may still be hidden below the tolerance;
+  this guard, like the one below, is not applied where the riser buckles statically at
+  set-down, where the modal multiplier is not converged);
 * at ``max_duration_s`` with ``settled = False`` otherwise (slow growth or decay near a
   stability boundary); if the envelope is then still falling (block mean down by more than
   1 % and the last window the smallest of the last 2 x ``tail_windows``) the regime is
-  *stable*.
+  *stable*, unless the Floquet multiplier says the straight riser is unstable (a slowly growing
+  mode, tau > max_duration_s, has not emerged from the decaying transient yet).
 
 The equilibrium values are maxima over the last ``tail_windows`` windows (the initial
 20 m deflection of eq. 20 never enters them).
@@ -261,7 +264,10 @@ def dynamic_equilibrium(params: RiserParams, omega_rad_s: float, amplitude_m: fl
     ts_slow = slow_time_scale(params, float(omega_rad_s), float(amplitude_m),
                               bc.statically_unstable_at_set_down)
     span = max(min_span_s, span_time_constants * ts_slow.slow_time_s)
-    floquet_unstable = ts_slow.floquet_multiplier > 1.0 + floquet.STABILITY_TOLERANCE
+    # the modal verdict guards the decay rules only where it is converged (not in the local
+    # buckling area, where N = 16 misses instabilities and finds spurious ones: issue 12)
+    floquet_unstable = (ts_slow.floquet_multiplier > 1.0 + floquet.STABILITY_TOLERANCE
+                        and not bc.statically_unstable_at_set_down)
     L = params.length_m
     window, _ = window_length_s(omega_rad_s)
     if max_duration_s < window:
@@ -314,7 +320,8 @@ def dynamic_equilibrium(params: RiserParams, omega_rad_s: float, amplitude_m: fl
     if not (settled or decayed) and len(peaks) >= 2 * tail_windows:
         A = float(np.mean(peaks[-tail_windows:]))
         B = float(np.mean(peaks[-2 * tail_windows:-tail_windows]))
-        decaying = A < 0.99 * B and peaks[-1] <= min(peaks[-2 * tail_windows:])
+        decaying = (A < 0.99 * B and peaks[-1] <= min(peaks[-2 * tail_windows:])
+                    and not floquet_unstable)   # a growing mode may not have emerged yet
     tail = 1 if decayed else min(tail_windows, len(env))
     envelope = np.max(np.array(env[-tail:]), axis=0)
     senvelope = np.max(np.array(senv[-tail:]), axis=0)
