@@ -25,6 +25,8 @@
        rosdep/python.yaml has no python3-dask or python3-distributed key (checked 2026-12), so they
        are not declared as rosdep keys here; Debian/Ubuntu ship them as python3-dask and
        python3-distributed. -->
+  <!-- fatpack (rainflow counting, issue 15): pinned in requirements.txt, installed by pip; it has
+       no rosdep key (not in rosdistro's python.yaml, nor packaged by Debian), so none is declared. -->
 
   <test_depend>python3-pytest</test_depend>
 
