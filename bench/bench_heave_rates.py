@@ -16,6 +16,7 @@ bursts at the higher rates).
   ``estimator.max_input_rate_hz``, not lost).
 
     ./riser exec python bench/bench_heave_rates.py [--duration 60] [--rates 10 100 1000]
+        [--profile /tmp/monitor]      # also cProfile the monitor process (pstats files)
 """
 from __future__ import annotations
 
@@ -25,7 +26,6 @@ import os
 import statistics
 import subprocess
 import sys
-import tempfile
 import threading
 import time
 from pathlib import Path
@@ -38,7 +38,7 @@ sys.path.insert(0, str(ROOT / "bench"))
 from bench_monitor import _children_cpu_s, _progress  # noqa: E402
 
 
-def bench_rate(rate_hz: float, duration_s: float) -> dict:
+def bench_rate(rate_hz: float, duration_s: float, profile: str = "") -> dict:
     import rclpy
     from geometry_msgs.msg import PointStamped
     from rclpy.context import Context
@@ -53,6 +53,9 @@ def bench_rate(rate_hz: float, duration_s: float) -> dict:
     args = ["--ros-args", "-p", "synthetic:=false", "-p", "status_period_s:=1000.0",
             "--log-level", "warn"]
     code = "import sys; from riser_monitor.nodes.monitor import main; sys.exit(main(sys.argv))"
+    if profile:       # cProfile of the monitor process, written when it stops (SIGINT)
+        code = ("import cProfile, sys; from riser_monitor.nodes.monitor import main; "
+                f"cProfile.run('main(sys.argv)', {profile!r})")
     env = dict(os.environ, PYTHONPATH=str(ROOT / "riser_monitor") + os.pathsep
                + os.environ.get("PYTHONPATH", ""))
     proc = subprocess.Popen([sys.executable, "-c", code] + args, env=env,
@@ -139,12 +142,13 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=60.0, help="live run per rate [s]")
     ap.add_argument("--rates", type=float, nargs="+", default=[10.0, 100.0, 1000.0])
+    ap.add_argument("--profile", default="", help="cProfile the monitor into PATH_<rate>.prof")
     args = ap.parse_args()
-    tempfile.mkdtemp(prefix="bench_rates_")
     print(f"monitor process, shipped config, harmonic heave 3.0 m / 1.6 rad/s, "
           f"{args.duration:.0f} s per rate:")
     for rate in args.rates:
-        r = bench_rate(rate, args.duration)
+        r = bench_rate(rate, args.duration,
+                       f"{args.profile}_{rate:g}Hz.prof" if args.profile else "")
         loss = r["lost"] / r["sent"] if r["sent"] else math.nan
         print(f"  {rate:6g} Hz: monitor CPU {100 * r['cpu_share']:.1f} % of one core; "
               f"heave->alarm latency median {r['latency_median_ms']:.1f} ms ({r['alarms']} "
