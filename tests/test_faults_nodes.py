@@ -120,3 +120,26 @@ def test_a_map_of_the_wrong_kind_is_refused_at_start_up_in_one_line(maps):
     assert r.returncode == 1, r.stderr[-2000:]
     assert "holds an equilibrium map, not a Floquet map" in r.stderr, r.stderr[-2000:]
     assert "Traceback" not in r.stderr and "KeyError" not in r.stderr
+
+
+def test_a_stopped_sensor_is_stale_measured_from_its_last_sample_without_flicker(ros, maps):
+    """The alarm node's data clock runs from the newest ACCEPTED sample (the estimate carries
+    its age), so "no heave for X s" is the real silence, and STALE stays STALE (no flicker
+    back to a judged level while no fresh heave comes)."""
+    import re
+    import time
+    nodes = build(ros, maps[0])
+    alarms = alarms_of(ros)
+    feed = HeaveFeeder(ros, input_node=nodes["heave_estimator"])
+    feed.wait_matched(2)
+    feed.harmonic(3.0, 1.6, 0.0, 50.0, rate_hz=5.0)
+    last_sent = time.monotonic()
+    assert ros.spin_until(lambda: alarms and alarms[-1].level == AlarmLevel.STALE, timeout_s=10.0)
+    n_stale = len(alarms)
+    ros.spin_for(4.0)                                   # estimator and alarm timers keep running
+    after = alarms[n_stale - 1:]
+    assert all(a.level == AlarmLevel.STALE for a in after), [a.reason for a in after]
+    silence = time.monotonic() - last_sent
+    x = float(re.search(r"no heave for ([0-9.]+) s", after[-1].reason).group(1))
+    # stale_after_s 1 s, diagnostics_period_s 0.2 s in the test suite: X within a period or two
+    assert silence - 1.0 <= x <= silence + 0.1, (x, silence, after[-1].reason)
