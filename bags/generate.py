@@ -119,12 +119,12 @@ def _suite_nodes(context, heave_only: bool, scenario: Scenario, rate_hz: float):
         notes.append("heave from monitor/synthetic.py through bags/generate.py's publisher "
                      "(riser_monitor.nodes.synthetic_heave not available)")
     if not heave_only:
-        from riser_monitor.nodes.alarm import AlarmNode
-        from riser_monitor.nodes.heave_estimator import HeaveEstimatorNode
-        from riser_monitor.nodes.simulator import SimulatorNode
-        from riser_monitor.nodes.stability import StabilityNode
-        for cls in (HeaveEstimatorNode, StabilityNode, SimulatorNode, AlarmNode):
-            nodes.append(cls(context=context, parameter_overrides=list(sim)))
+        # the monitor suite as `monitor` builds it (it publishes its effective configuration on
+        # riser/config, which the recorder writes into the bag), with the nodes' defaults
+        from riser_monitor.nodes.monitor import build_suite
+        names = ("monitor", "heave_estimator", "stability", "simulator", "alarm")
+        nodes += build_suite(synthetic=False, record=False, context=context,
+                             overrides={n: list(sim) for n in names})
         notes.append("monitor nodes: heave_estimator, stability, simulator, alarm")
     return nodes, notes
 
@@ -194,7 +194,7 @@ def run(scenario: Scenario, out_dir: Path, *, heave_only: bool, step_s: float, r
         # discovery before the clock starts: the recorder subscribes once publishers exist
         publish_clock(EPOCH_S)
         t_disc = time.monotonic() + 15.0
-        want = 1 if heave_only else 5
+        want = 1 if heave_only else 6     # the suite's topics and riser/config
         while len(recorder.recorded_topics) < want and time.monotonic() < t_disc:
             ex.spin_once(timeout_sec=0.05)
         for _ in range(20):

@@ -91,7 +91,7 @@ def bench_live(duration_s: float, executor: str, map_path: str) -> dict:
 
     domain = rosutil.configure_ros_environment()
     args = ["--ros-args", "-p", "synthetic:=false", "-p", f"executor:={executor}",
-            "-p", "estimator.window_s:=30.0", "-p", "status_period_s:=1000.0",
+            "-p", "estimator.window_s:=30.0", "-p", "lowest_frequency_rad_s:=0.45", "-p", "status_period_s:=1000.0",
             "--log-level", "warn"]
     if map_path:
         args += ["-p", f"floquet_map_path:={map_path}"]

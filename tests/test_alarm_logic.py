@@ -1,6 +1,7 @@
 """Alarm policy and hysteresis (monitor/alarm_logic.py) and the stability assessment rules."""
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -68,9 +69,13 @@ def test_policy_levels():
     assert level(e, stability(10.0), state(10.0, slope2=0.3)) == AlarmLevel.CRITICAL
     # an excursion in the past (sticky message flag) does not latch the alarm
     assert level(e, stability(10.0), state(10.0, slope2=0.01, sticky=True)) == AlarmLevel.OK
-    # the look-ahead's regime overrides the Floquet-based one
+    # the regime is decided once, by the stability stage: a state's look-ahead regime is not
+    # reconciled with it a second time (issue 13); the stage's map look-ahead stress counts
     sta = state(10.0, regime=Regime.SUPERCRITICAL_LOCAL_BUCKLING)
-    assert level(e, stability(10.0, Regime.PARAMETRIC_RESONANCE, 1.1), sta) == AlarmLevel.ALARM
+    assert level(e, stability(10.0, Regime.PARAMETRIC_RESONANCE, 1.1), sta) == AlarmLevel.WARN
+    assert level(e, stability(10.0, Regime.SUPERCRITICAL_LOCAL_BUCKLING, 1.1), sta) == AlarmLevel.ALARM
+    st_map = dataclasses.replace(stability(10.0), predicted_max_bending_stress_pa=0.6 * SIGMA_Y)
+    assert level(e, st_map, state(10.0)) == AlarmLevel.ALARM
     # bad input -> STALE
     assert level(estimate(10.0, quality=0.1), stability(10.0)) == AlarmLevel.STALE
     assert level(invalid_estimate(10.0, 100.0, 0, "x"), stability(10.0)) == AlarmLevel.STALE

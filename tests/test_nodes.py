@@ -37,13 +37,17 @@ def P(name, value):
     return Parameter(name, value=value)
 
 
+def window(window_s):
+    """A short estimator window (fast tests) and the lowest frequency it can judge."""
+    return [P("estimator.window_s", window_s), P("lowest_frequency_rad_s", 13.0 / window_s)]
+
+
 def suite_overrides(floquet_path, window_s=40.0, use_eq=False):
-    common = [P("estimator.window_s", window_s)]
     return {
-        "heave_estimator": common + [P("estimate_period_s", 2.0)],
+        "heave_estimator": window(window_s) + [P("estimate_period_s", 2.0)],
         "stability": [P("floquet_map_path", floquet_path), P("use_equilibrium_map", use_eq)],
-        "simulator": common + [P("segments", 100), P("state_rate_hz", 50.0),
-                               P("lookahead", "map" if use_eq else "none")],
+        "simulator": [P("segments", 100), P("state_period_s", 0.02),
+                      P("lookahead", "map" if use_eq else "none")],
         "alarm": [P("alarm.rise_updates", 2), P("alarm.fall_updates", 2),
                   P("alarm.fall_hold_s", 2.0), P("alarm.stale_after_s", 1.0),
                   P("diagnostics_period_s", 0.2)],
@@ -60,8 +64,12 @@ class HeaveFeeder:
         self.pub = self.node.create_publisher(PointStamped, "platform/heave", sensor_qos(10))
         self.input_node = input_node
 
-    def wait_matched(self, count=1):
+    def wait_matched(self, count=1, *, chain=False):
+        """The estimator hears us; with ``chain``, the simulator also hears the estimator's
+        screened samples (the one route of a sample to the model)."""
         assert self.ros.wait_for_subscribers(self.pub, count, timeout_s=10.0)
+        if chain:
+            assert self.ros.wait_for_subscribers(self.input_node.screened_pub, 1, timeout_s=10.0)
 
     def send(self, t_s, h_m):
         from riser_monitor.conversions import to_stamp
@@ -100,7 +108,7 @@ def test_estimator_node_estimates_a_harmonic_within_two_percent_after_one_window
     from riser_monitor.nodes.heave_estimator import HeaveEstimatorNode
     from riser_msgs.msg import HeaveEstimate
     node = ros.adopt(HeaveEstimatorNode(context=ros.context, parameter_overrides=[
-        P("estimator.window_s", 30.0), P("estimate_period_s", 1.0)]))
+        *window(30.0), P("estimate_period_s", 1.0)]))
     got = ros.collect(ros.create_node("probe"), HeaveEstimate, "heave/estimate")
     feed = HeaveFeeder(ros, input_node=node)
     feed.wait_matched()
@@ -117,7 +125,7 @@ def test_estimator_node_survives_and_counts_nan_spikes_gaps_and_out_of_order(ros
     from riser_monitor.nodes.heave_estimator import HeaveEstimatorNode
     from riser_msgs.msg import HeaveEstimate
     node = ros.adopt(HeaveEstimatorNode(context=ros.context, parameter_overrides=[
-        P("estimator.window_s", 40.0), P("estimate_period_s", 1.0)]))
+        *window(40.0), P("estimate_period_s", 1.0)]))
     got = ros.collect(ros.create_node("probe"), HeaveEstimate, "heave/estimate")
     feed = HeaveFeeder(ros, input_node=node)
     feed.wait_matched()
@@ -157,7 +165,7 @@ def test_suite_gives_the_paper_regime_and_alarm_level(ros, floquet_path, a, omeg
     stab = ros.collect(probe, StabilityAssessment, "riser/stability")
     states = ros.collect(probe, RiserState, "riser/state")
     feed = HeaveFeeder(ros, input_node=nodes["heave_estimator"])
-    feed.wait_matched(2)
+    feed.wait_matched(chain=True)
     feed.harmonic(a, omega, 0.0, window_s + 10.0, rate_hz=5.0)
     assert ros.spin_until(lambda: alarms and alarms[-1].level == level
                           and alarms[-1].regime == regime, timeout_s=10.0), \
@@ -181,7 +189,7 @@ def test_suite_with_the_shipped_equilibrium_map_predicts_the_sub_critical_stress
     alarms = alarms_of(ros)
     states = ros.collect(ros.create_node("probe3"), RiserState, "riser/state")
     feed = HeaveFeeder(ros, input_node=nodes["heave_estimator"])
-    feed.wait_matched(2)
+    feed.wait_matched(chain=True)
     feed.harmonic(4.5, 0.2, 0.0, 80.0, rate_hz=5.0)
     look = grid.lookup(0.2, 4.5).values
     expected = AlarmLevel.CRITICAL if look["max_bending_stress_pa"] >= PARAMS.yield_stress_pa \
@@ -198,7 +206,7 @@ def test_heave_that_stops_turns_the_alarm_stale(ros, floquet_path):
     alarms = alarms_of(ros)
     diags = ros.collect(ros.create_node("diag_probe"), DiagnosticArray, "/diagnostics")
     feed = HeaveFeeder(ros, input_node=nodes["heave_estimator"])
-    feed.wait_matched(2)
+    feed.wait_matched(chain=True)
     feed.harmonic(0.5, 1.0, 0.0, 50.0, rate_hz=5.0)
     assert ros.spin_until(lambda: alarms and alarms[-1].level == AlarmLevel.OK, timeout_s=10.0)
     # silence: after alarm.stale_after_s (1 s) of node-clock time, STALE
@@ -240,8 +248,8 @@ def test_two_namespaced_suites_do_not_cross_talk(ros, floquet_path):
     diags = ros.collect(ros.create_node("diag_probe"), DiagnosticArray, "/diagnostics")
     feed_a = HeaveFeeder(ros, "riser_a", input_node=a_nodes["heave_estimator"])
     feed_b = HeaveFeeder(ros, "riser_b", input_node=b_nodes["heave_estimator"])
-    feed_a.wait_matched(2)
-    feed_b.wait_matched(2)
+    feed_a.wait_matched(chain=True)
+    feed_b.wait_matched(chain=True)
     for t in np.arange(0.0, 50.0, 0.2):
         feed_a.send(t, 0.5 * math.sin(1.0 * t))
         feed_b.send(t, 3.0 * math.sin(1.6 * t))
@@ -288,7 +296,7 @@ def test_monitor_node_logs_a_changing_status_line(ros, floquet_path):
     nodes = build(ros, floquet_path)
     mon = nodes["monitor"]
     feed = HeaveFeeder(ros, input_node=nodes["heave_estimator"])
-    feed.wait_matched(2)
+    feed.wait_matched(chain=True)
     feed.harmonic(3.0, 1.6, 0.0, 50.0, rate_hz=5.0)
     assert ros.spin_until(lambda: mon.last_line.startswith("[WARN] parametric_resonance"),
                           timeout_s=10.0), mon.lines
@@ -302,7 +310,7 @@ def test_simulator_publishes_stress_coloured_markers(ros, floquet_path):
     probe = ros.create_node("marker_probe")
     markers = ros.collect(probe, MarkerArray, "riser/markers", qos=1)
     feed = HeaveFeeder(ros, input_node=nodes["heave_estimator"])
-    feed.wait_matched(2)
+    feed.wait_matched(chain=True)
     feed.harmonic(1.0, 1.0, 0.0, 10.0, rate_hz=5.0)
     assert ros.spin_until(lambda: markers, timeout_s=5.0)
     line = markers[-1].markers[0]
@@ -328,3 +336,29 @@ def test_estimator_accepts_plain_float64_heave(ros):
     assert ros.spin_until(lambda: got and got[-1].sample_count + got[-1].rejected_total == 30,
                           timeout_s=5.0)
     assert got[-1].rejected_total == 1                   # the NaN; stamps came from the node clock
+
+
+def test_a_heave_sample_is_fitted_once_on_its_way_to_the_alarm(ros, floquet_path, monkeypatch):
+    """issue 13: one EstimatorStage in the graph; the simulator is driven by the estimator's
+    screened samples, so every published estimate is exactly one fit of the window."""
+    from riser_msgs.msg import HeaveEstimate, RiserState
+    from riser_monitor.monitor import heave
+    fits = []
+    real = heave.estimate_window
+    monkeypatch.setattr(heave, "estimate_window", lambda *a, **k: fits.append(1) or real(*a, **k))
+    nodes = build(ros, floquet_path)
+    probe = ros.create_node("fit_probe")
+    estimates = ros.collect(probe, HeaveEstimate, "heave/estimate")
+    states = ros.collect(probe, RiserState, "riser/state")
+    alarms = alarms_of(ros)
+    feed = HeaveFeeder(ros, input_node=nodes["heave_estimator"])
+    feed.wait_matched(chain=True)
+    feed.harmonic(3.0, 1.6, 0.0, 50.0, rate_hz=5.0)
+    assert ros.spin_until(lambda: len(alarms) >= len(estimates) >= 20 and states, timeout_s=10.0)
+    assert len(fits) == len(estimates)                     # one fit per estimate, in the graph
+    from riser_monitor.monitor.chain import EstimatorStage
+    owners = [n.get_name() for n in nodes.values()
+              if any(isinstance(v, EstimatorStage) for v in vars(n).values())]
+    assert owners == ["heave_estimator"]
+    assert states[-1].simulated_time_s > 40.0              # the model saw the screened samples
+    assert alarms[-1].level == AlarmLevel.WARN and alarms[-1].regime == Regime.PARAMETRIC_RESONANCE

@@ -36,7 +36,10 @@ def critical():
 
 
 def config(window_s=60.0, **kw):
+    # a short window for speed: the monitor then judges only frequencies whose min_periods
+    # periods fit in it (lowest_frequency_rad_s, refused otherwise)
     base = dict(estimator=HeaveEstimatorConfig(window_s=window_s), estimate_period_s=2.0,
+                lowest_frequency_rad_s=13.0 / window_s,
                 state_period_s=2.0, segments=100, lookahead="none", use_equilibrium_map=False,
                 alarm=AlarmPolicy(rise_updates=2, fall_updates=2, fall_hold_s=2.0))
     base.update(kw)
@@ -202,3 +205,13 @@ def test_build_up_scenario_raises_the_alarm_step_by_step(floquet_map, critical):
     # the levels only rise along a building sea state (hysteresis: no flicker back)
     levels = [int(a.level) for a in alarms if a.level != AlarmLevel.STALE]
     assert levels == sorted(levels)
+
+
+def test_the_pipeline_fits_once_per_estimate(floquet_map, critical):
+    """issue 13: each decision once; the chain's estimator is its only fit."""
+    pipe = MonitorPipeline(PARAMS, config(), floquet_map=floquet_map,
+                           critical_set_down_m=critical)
+    out = run(pipe, 3.0, 1.6, 80.0)
+    n_est = sum(isinstance(o, HeaveEstimate) for o in out)
+    assert n_est == pipe.estimator.fits > 30
+    assert sum(isinstance(o, AlarmOutput) for o in out) == n_est   # one judgement per estimate

@@ -5,10 +5,13 @@
 # node takes the names it declares.  No per-node sections on purpose: rclpy lets a per-node
 # section of a file beat a command-line `-p`, and `-p name:=value` must always win.
 # `monitor` loads this file first; your own --params-file and -p override it.
+# Every chain setting here is one dataclass field (riser_monitor/settings.py: unit, range,
+# description); tests/test_config_once.py checks this file against those fields, and a name no
+# node declares, or a value of the wrong type, is refused at start-up.
 /**:
   ros__parameters:
     # riser (all nodes that need it), read-only
-    riser.youngs_modulus_pa: 2.1e11          # E [Pa]
+    riser.youngs_modulus_pa: 2.1e+11         # E [Pa]
     riser.length_m: 2000.0                   # L [m]
     riser.outer_diameter_m: 0.25             # D_o [m]
     riser.inner_diameter_m: 0.22             # D_i [m]
@@ -21,19 +24,33 @@
     riser.a2: 0.24                           # A2 [-]
     riser.critical_amplitude_m: 10.0         # a_c [m]
     riser.compensator_stiffness_n_m: 0.0     # k [N/m]; 0 -> L W_a / a_c
-    riser.yield_stress_pa: 3.8e8             # sigma_y [Pa]
+    riser.yield_stress_pa: 3.8e+8            # sigma_y [Pa]
+    riser.steel_density_kg_m3: 7850.0        # rho_s [kg/m^3] (axial dynamics only)
+    riser.internal_fluid_density_kg_m3: 1025.0  # rho_i [kg/m^3] (axial dynamics only)
     # extensible (issue 7, docs/extensible.md): axial waves make the tension fluctuation grow
     # toward the sea bed (1.35x at 1.65 rad/s); the monitor predicts the field, so it uses it
     # (shipped maps: floquet_a1_13500_extensible.nc, equilibrium_A1_13500_S400_extensible_*.nc).
     # inextensible = the paper's eq. (2), uniform k h(t); `analysis` defaults to that one.
     riser.tension_model: extensible
-    # heave input and estimator (heave_estimator, simulator)
+    # heave input, screening and estimator (heave_estimator)
     input_type: pointstamped                 # pointstamped | float64
-    estimator.window_s: 200.0                # >= 3 periods at 0.1 rad/s (188.5 s)
-    estimate_period_s: 1.0
+    estimator.window_s: 200.0                # [s] >= 3 periods at 0.1 rad/s (188.5 s)
+    estimator.min_frequency_rad_s: 0.05      # [rad/s] lowest frequency searched
+    estimator.max_frequency_rad_s: 3.0       # [rad/s]
+    estimator.max_abs_heave_m: 50.0          # [m] impossible heave
+    estimator.spike_threshold: 6.0           # [-] robust z-score of a spike suspect
+    estimator.max_spike_samples: 3           # [-]
+    estimator.gap_min_s: 1.5                 # [s]
+    estimator.min_coverage: 0.3              # [-]
+    estimator.full_coverage: 0.9             # [-]
+    estimator.min_periods: 2.0               # [-]
+    estimator.min_quality: 0.3               # [-]
+    estimate_period_s: 1.0                   # [s] data time between estimates
+    lowest_frequency_rad_s: 0.1              # [rad/s] the window holds min_periods periods of it
     # monitor
     synthetic: true                          # embedded default: no sensor needed
     record: false
+    simulate: true                           # run the nonlinear simulator node
     executor: single                         # single | multi (docs/nodes.md: measured)
     status_period_s: 10.0
     # synthetic_heave
@@ -45,23 +62,34 @@
     amplitude_m: 2.0
     frequency_rad_s: 0.6
     rate_hz: 10.0
-    # stability (and the simulator's map look-ahead)
+    # stability: THE heave point, the maps (the simulator's map look-ahead comes from here)
     floquet_map_path: ""                     # "" -> shipped map for this riser
     equilibrium_map_path: ""                 # "" -> shipped map for this riser, if any
     use_equilibrium_map: true
     heave_point: auto                        # auto | harmonic | spectral
+    min_harmonic_fraction: 0.5               # [-] auto: harmonic fit from this variance share
     # simulator
     segments: 400
     stations: 101
-    state_rate_hz: 2.0
+    state_period_s: 0.5                      # [s] data time between RiserState (2 per second)
     initial_amplitude: 1.0e-5                # seed 0.02 m (eq. 20 with a small eta_hat)
-    lookahead: auto                          # map if shipped, else forward run
+    subtract_mean: true
+    max_bridge_s: 30.0                       # [s] longer gaps hold the model still
+    lookahead: auto                          # map if the stability results carry one, else forward run
     lookahead_horizon_s: 600.0
     lookahead_period_s: 60.0
     markers: true
     # alarm
-    alarm.stale_after_s: 5.0
+    alarm.warn_utilization: 0.25             # [-] sigma / sigma_y
+    alarm.alarm_utilization: 0.5             # [-]
+    alarm.critical_utilization: 1.0          # [-] yield
+    alarm.warn_amplitude_margin_m: 0.25      # [m]
+    alarm.warn_static_margin_m: 0.25         # [m]
+    alarm.min_quality: 0.3                   # [-]
+    alarm.stale_after_s: 5.0                 # [s]
+    alarm.stress_memory_s: 120.0             # [s]
     alarm.rise_updates: 2
+    alarm.rise_hold_s: 0.0                   # [s]
     alarm.fall_updates: 5
-    alarm.fall_hold_s: 30.0
+    alarm.fall_hold_s: 30.0                  # [s]
     diagnostics_period_s: 1.0

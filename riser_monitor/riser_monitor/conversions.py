@@ -20,9 +20,9 @@ from riser_msgs.msg import StabilityAssessment as StabilityAssessmentMsg
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from .monitor.alarm_logic import DIAGNOSTIC_LEVEL, AlarmOutput
-from .monitor.assessment import RiserStateSummary, StabilityResult
-from .monitor.heave import HeaveEstimate, harmonic_share
+from .monitor.alarm_logic import DIAGNOSTIC_LEVEL
+from .monitor.heave import harmonic_share
+from .monitor.records import AlarmOutput, HeaveEstimate, RiserStateSummary, StabilityResult
 from .physics.model.regime import AlarmLevel, Regime
 
 _UINT32_MAX = 2**32 - 1
@@ -53,6 +53,17 @@ def _u32(n) -> int:
 def heave_from_point_stamped(msg) -> tuple[float, float]:
     """geometry_msgs/PointStamped -> (t [s], heave z [m], positive up)."""
     return from_stamp(msg.header.stamp), float(msg.point.z)
+
+
+def heave_to_point_stamped(t_s: float, h_m: float, frame_id: str = ""):
+    """(t [s], heave [m]) -> geometry_msgs/PointStamped (the screened samples on heave/screened)."""
+    from geometry_msgs.msg import PointStamped
+
+    m = PointStamped()
+    m.header.stamp = to_stamp(t_s)
+    m.header.frame_id = frame_id
+    m.point.z = float(h_m)
+    return m
 
 
 # ---- HeaveEstimate ----------------------------------------------------------------------
@@ -111,6 +122,9 @@ def stability_to_msg(st: StabilityResult, frame_id: str = "") -> StabilityAssess
     m.map_fingerprint = st.map_fingerprint
     m.tension_model = st.tension_model
     m.outside_map = bool(st.outside_map)
+    m.predicted_max_deflection_m = float(st.predicted_max_deflection_m)
+    m.predicted_max_bending_stress_pa = float(st.predicted_max_bending_stress_pa)
+    m.predicted_validity_exceeded = bool(st.predicted_validity_exceeded)
     return m
 
 
@@ -122,7 +136,9 @@ def msg_to_stability(m: StabilityAssessmentMsg) -> StabilityResult:
         amplitude_margin_m=m.amplitude_margin_m, critical_set_down_m=m.critical_set_down_m,
         static_margin_m=m.static_margin_m, regime=_regime(m.regime), map_name=m.map_name,
         map_fingerprint=m.map_fingerprint, tension_model=m.tension_model,
-        outside_map=bool(m.outside_map))
+        outside_map=bool(m.outside_map), predicted_max_deflection_m=m.predicted_max_deflection_m,
+        predicted_max_bending_stress_pa=m.predicted_max_bending_stress_pa,
+        predicted_validity_exceeded=bool(m.predicted_validity_exceeded))
 
 
 def _regime(value: int) -> Regime:

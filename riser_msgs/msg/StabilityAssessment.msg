@@ -32,3 +32,9 @@ string map_name                   # file name of the Floquet map
 string map_fingerprint            # riser fingerprint of the map (equals the configured riser's)
 string tension_model              # "inextensible" or "extensible"
 bool outside_map                  # the point lay outside the map's grid (answer from the nearest edge)
+
+# Look-ahead: the dynamic equilibrium at this point from the equilibrium map (the chain's one
+# lookup of it; NaN / false when no equilibrium map is used)
+float64 predicted_max_deflection_m
+float64 predicted_max_bending_stress_pa
+bool predicted_validity_exceeded  # the equilibrium exceeds the small-rotation limit

@@ -214,6 +214,8 @@ class OfflineSummary:
     max_stress_depth_m: float = math.nan
     truncated: bool = False
     output: str = ""
+    configuration_source: str = ""   # where the riser and chain settings came from
+    configuration: dict = field(default_factory=dict, repr=False)
     levels: list[tuple[float, int, int]] = field(default_factory=list, repr=False)  # (t, level, regime)
 
     @property
@@ -238,6 +240,8 @@ class OfflineSummary:
             "max_bending_stress": {"stress_pa": self.max_stress_pa, "at_s": rel(self.max_stress_s),
                                    "depth_m": self.max_stress_depth_m},
             "output": self.output,
+            "configuration_source": self.configuration_source,
+            "configuration": self.configuration,
         }
 
     def text(self) -> str:
@@ -245,6 +249,7 @@ class OfflineSummary:
         w, s = d["worst_alarm"], d["max_bending_stress"]
         lines = [
             f"bag            {self.bag}{' (TRUNCATED: read up to the cut)' if self.truncated else ''}",
+            f"configuration  {self.configuration_source}",
             f"heave topic    {self.heave_topic}: {self.samples} samples over {self.duration_s:.1f} s",
             f"speed          {self.wall_s:.2f} s wall = {self.real_time_factor:.0f}x real time",
             f"regimes seen   {', '.join(self.regimes_seen) or 'none'}"
@@ -259,12 +264,51 @@ class OfflineSummary:
         return "\n".join(lines)
 
 
+def resolve_configuration(reader: BagReader, params=None, config=None,
+                          riser_overrides: dict | None = None,
+                          use_recorded: bool = True) -> tuple[object, object, str]:
+    """(RiserParams, MonitorConfig, where they came from) for an offline analysis.
+
+    By default the configuration the live monitor recorded in the bag (``bag/config.py``);
+    ``params`` / ``config`` given replace it; ``riser_overrides`` (``--param NAME=VALUE``)
+    change riser fields on top.  Without a record: the defaults (the paper's riser).
+    """
+    from riser_monitor.bag.config import read_configuration
+    from riser_monitor.monitor.config import MonitorConfig, configuration_from_record
+    from riser_monitor.physics.model.params import RiserParams, params_with_overrides
+
+    record = read_configuration(reader) if use_recorded else None
+    if record is not None:
+        rec_params, rec_config = configuration_from_record(record)
+        source = (f"recorded in the bag by the live monitor (riser {rec_params.fingerprint()}, "
+                  f"{rec_params.tension_model} tension model)")
+    else:
+        rec_params, rec_config = RiserParams(), MonitorConfig()
+        source = ("defaults (the paper's riser, inextensible): "
+                  + ("the bag holds no configuration record" if use_recorded
+                     else "recorded configuration ignored"))
+    if params is not None:
+        rec_params, source = params, "given by the caller"
+    if config is not None:
+        rec_config = config
+    if riser_overrides:
+        rec_params = params_with_overrides(rec_params, riser_overrides)
+        source += "; riser overridden by --param " + ", ".join(
+            f"{k}={v}" for k, v in riser_overrides.items())
+    return rec_params, rec_config, source
+
+
 def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topic: str | None = None,
                 params=None, config=None, pipeline=None, progress: bool = True,
                 definitions: DefinitionSource | None = None,
                 on_warning: Callable[[str], None] | None = None,
-                writer_options: WriterOptions | None = None) -> OfflineSummary:
+                writer_options: WriterOptions | None = None,
+                riser_overrides: dict | None = None,
+                use_recorded_config: bool = True) -> OfflineSummary:
     """Run the monitor pipeline on ``bag``'s heave topic; optionally write ``output`` bag.
+
+    The chain is built from the configuration recorded in the bag (the live monitor's), unless
+    ``params``/``config``/``pipeline`` are given (:func:`resolve_configuration`).
 
     Raises :class:`~riser_monitor.bag.reader.BagError` subclasses for a file that is not MCAP,
     a bag without a heave topic or a heave message that does not decode; a truncated bag is
@@ -281,10 +325,13 @@ def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topi
     if not hasattr(msg0, "point") or not hasattr(msg0, "header"):
         raise UndecodableTypeError(f"{str(bag)!r}: {topic!r} does not carry PointStamped heave")
 
+    source = "given pipeline"
     if pipeline is None:
-        from riser_monitor.monitor.chain import MonitorConfig, MonitorPipeline
-        from riser_monitor.physics.model.params import RiserParams
-        pipeline = MonitorPipeline(params or RiserParams(), config or MonitorConfig())
+        from riser_monitor.monitor.chain import MonitorPipeline
+        params, config, source = resolve_configuration(reader, params, config, riser_overrides,
+                                                       use_recorded_config)
+        pipeline = MonitorPipeline(params, config)
+    from riser_monitor.monitor.config import effective_configuration
 
     definitions = definitions or DefinitionSource()
     encoder = writer = None
@@ -296,7 +343,14 @@ def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topi
             writer.add_topic(t, ty, definition=definitions.full_text(ty))
 
     summary = OfflineSummary(bag=str(bag), heave_topic=topic, truncated=reader.truncated,
-                             output=str(output) if output is not None else "")
+                             output=str(output) if output is not None else "",
+                             configuration_source=source,
+                             configuration=effective_configuration(
+                                 pipeline.params, pipeline.config,
+                                 maps=pipeline.stability.maps_used()))
+    if writer is not None:   # the output bag says how it was judged, as a recording does
+        from riser_monitor.bag.config import METADATA_NAME, to_metadata
+        writer.add_metadata(METADATA_NAME, to_metadata(summary.configuration))
     total = reader.topics[topic].message_count
     bar = ProgressBar(total, enabled=progress)
     t_wall0 = time.perf_counter()

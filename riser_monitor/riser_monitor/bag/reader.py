@@ -255,6 +255,10 @@ class BagReader:
                     out.append(yaml.safe_load(md.metadata[METADATA_KEY]))
         return out
 
+    def metadata_records(self, name: str) -> list[dict[str, str]]:
+        """Every MCAP Metadata record called ``name``, in file order (latest last)."""
+        return [dict(md.metadata) for ix in self._index for md in ix.metadata if md.name == name]
+
     def _collect_topics(self) -> dict[str, BagTopic]:
         topics: dict[str, BagTopic] = {}
         for ix in self._index:

@@ -158,6 +158,7 @@ class BagWriter:
             self.directory = path
             self.path = path
         self.topics: dict[str, TopicRecord] = {}
+        self.extra_metadata: dict[str, dict[str, str]] = {}   # written into every file
         self.files: list[_FileStats] = []
         self._file: _OpenFile | None = None
         self._closed = False
@@ -284,10 +285,20 @@ class BagWriter:
                 self._channel_id(rec)
             # declare metadata version 9 up front, so that a file cut short still says it
             writer.add_metadata(METADATA_NAME, {METADATA_KEY: self._metadata_yaml(stats)})
+            for name, record in self.extra_metadata.items():
+                writer.add_metadata(name, record)
             stream.flush()
         except BaseException:
             stream.close()
             raise
+
+    def add_metadata(self, name: str, record: dict[str, str]) -> None:
+        """An MCAP Metadata record (string keys and values) in the current and every later file
+        (the monitor's effective configuration: ``riser_monitor.bag.config``)."""
+        record = {str(k): str(v) for k, v in record.items()}
+        self.extra_metadata[name] = record
+        f = self._require_file()
+        f.writer.add_metadata(name, record)
 
     def _maybe_split(self, log_time_ns: int) -> None:
         f = self._file

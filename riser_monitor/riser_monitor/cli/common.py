@@ -19,18 +19,24 @@ def add_common_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object on stdout")
 
 
-def params_from_args(parser: argparse.ArgumentParser, args: argparse.Namespace,
-                     **extra: float | str | None) -> RiserParams:
-    """Build RiserParams from ``--param`` pairs plus subcommand options (None = not given).
-
-    A bad value ends the program through ``parser.error`` (one line, exit code 2).
-    """
+def overrides_from_args(parser: argparse.ArgumentParser, args: argparse.Namespace) -> dict:
+    """``{name: value}`` of the ``--param NAME=VALUE`` pairs (names checked, values later)."""
     overrides = {}
     for item in args.param:
         if "=" not in item:
             parser.error(f"--param needs NAME=VALUE, got {item!r}")
         name, value = item.split("=", 1)
         overrides[name.strip()] = value.strip()
+    return overrides
+
+
+def params_from_args(parser: argparse.ArgumentParser, args: argparse.Namespace,
+                     **extra: float | str | None) -> RiserParams:
+    """Build RiserParams from ``--param`` pairs plus subcommand options (None = not given).
+
+    A bad value ends the program through ``parser.error`` (one line, exit code 2).
+    """
+    overrides = overrides_from_args(parser, args)
     given = {ALIASES.get(name, name) for name in overrides}
     for key, value in extra.items():
         if value is None:

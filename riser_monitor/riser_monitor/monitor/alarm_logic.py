@@ -34,8 +34,8 @@ import math
 from collections import deque
 from dataclasses import dataclass
 
-from .assessment import RiserStateSummary, StabilityResult
-from .heave import HeaveEstimate
+from ..settings import setting, validate_fields
+from .records import AlarmOutput, HeaveEstimate, RiserStateSummary, StabilityResult
 from ..physics.model.regime import AlarmLevel, Regime
 
 _LOCAL_BUCKLING = (Regime.SUBCRITICAL_LOCAL_BUCKLING, Regime.SUPERCRITICAL_LOCAL_BUCKLING)
@@ -45,38 +45,40 @@ _LOCAL_BUCKLING = (Regime.SUBCRITICAL_LOCAL_BUCKLING, Regime.SUPERCRITICAL_LOCAL
 class AlarmPolicy:
     """Thresholds and hysteresis of the alarm (SI units)."""
 
-    warn_utilization: float = 0.25          # [-]
-    alarm_utilization: float = 0.5          # [-]
-    critical_utilization: float = 1.0       # [-]
-    warn_amplitude_margin_m: float = 0.25   # [m]
-    warn_static_margin_m: float = 0.25      # [m]
-    min_quality: float = 0.3                # [-]
-    stale_after_s: float = 5.0              # [s] heave older than this -> STALE
-    stress_memory_s: float = 120.0          # [s] window of the simulated max stress
-    rise_updates: int = 2                   # [-]
-    rise_hold_s: float = 0.0                # [s]
-    fall_updates: int = 5                   # [-]
-    fall_hold_s: float = 30.0               # [s]
+    warn_utilization: float = setting(0.25, unit="-", minimum=0.0, exclusive_minimum=True,
+                                      description="stress utilization above which WARN")
+    alarm_utilization: float = setting(0.5, unit="-", minimum=0.0, exclusive_minimum=True,
+                                       description="stress utilization above which ALARM")
+    critical_utilization: float = setting(1.0, unit="-", minimum=0.0, exclusive_minimum=True,
+                                          description="stress utilization at which CRITICAL")
+    warn_amplitude_margin_m: float = setting(
+        0.25, unit="m", minimum=0.0,
+        description="WARN when a stable point is closer than this to a boundary")
+    warn_static_margin_m: float = setting(
+        0.25, unit="m", minimum=0.0, description="WARN when the static buckling margin is below this")
+    min_quality: float = setting(0.3, unit="-", minimum=0.0, maximum=1.0,
+                                 description="heave quality below which STALE")
+    stale_after_s: float = setting(5.0, unit="s", minimum=0.0, exclusive_minimum=True,
+                                   description="no heave for this long -> STALE")
+    stress_memory_s: float = setting(120.0, unit="s", minimum=0.0, exclusive_minimum=True,
+                                     description="window of the simulated max stress")
+    rise_updates: int = setting(2, unit="-", integer=True, minimum=1,
+                                description="updates a higher level must persist before the "
+                                "alarm rises")
+    rise_hold_s: float = setting(0.0, unit="s", minimum=0.0,
+                                 description="seconds a higher level must persist before the "
+                                 "alarm rises")
+    fall_updates: int = setting(5, unit="-", integer=True, minimum=1,
+                                description="updates a lower level must persist before the "
+                                "alarm falls")
+    fall_hold_s: float = setting(30.0, unit="s", minimum=0.0,
+                                 description="seconds a lower level must persist before the "
+                                 "alarm falls")
 
     def __post_init__(self):
-        for name in ("warn_utilization", "alarm_utilization", "critical_utilization",
-                     "stale_after_s", "stress_memory_s"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
+        validate_fields(self)
         if not self.warn_utilization <= self.alarm_utilization < self.critical_utilization:
             raise ValueError("need warn_utilization <= alarm_utilization < critical_utilization")
-        for name in ("warn_amplitude_margin_m", "warn_static_margin_m", "rise_hold_s",
-                     "fall_hold_s"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
-                raise ValueError(f"{name} must be a finite number >= 0, got {v!r}")
-        if not 0.0 <= self.min_quality <= 1.0:
-            raise ValueError(f"min_quality must lie in [0, 1], got {self.min_quality!r}")
-        for name in ("rise_updates", "fall_updates"):
-            v = getattr(self, name)
-            if not isinstance(v, int) or isinstance(v, bool) or v < 1:
-                raise ValueError(f"{name} must be an integer >= 1, got {v!r}")
 
 
 @dataclass(frozen=True)
@@ -91,25 +93,6 @@ class Verdict:
     max_bending_stress_pa: float = math.nan
     stress_utilization: float = math.nan
     max_multiplier: float = math.nan
-
-
-@dataclass(frozen=True)
-class AlarmOutput:
-    """Mirror of riser_msgs/RegimeAlarm."""
-
-    stamp_s: float
-    level: AlarmLevel
-    regime: Regime
-    regime_label: str
-    amplitude_m: float
-    frequency_rad_s: float
-    max_bending_stress_pa: float
-    yield_stress_pa: float
-    stress_utilization: float
-    max_multiplier: float
-    level_since_s: float
-    reason: str
-    raw_level: AlarmLevel
 
 
 def judge(policy: AlarmPolicy, yield_stress_pa: float, now_s: float,
@@ -133,18 +116,18 @@ def judge(policy: AlarmPolicy, yield_stress_pa: float, now_s: float,
         return Verdict(AlarmLevel.STALE, Regime.UNKNOWN, "no stability assessment yet",
                        estimate.amplitude_m, estimate.frequency_rad_s)
 
+    # the regime is decided once, by the stability stage (equilibrium map or Floquet + static
+    # margin, static override included); the look-ahead stress comes from the same lookup, or
+    # from the simulator's forward run
     regime = stability.regime
-    predicted = math.nan
+    predicted = stability.predicted_max_bending_stress_pa
     validity = False
     if state is not None:
-        if state.predicted_regime != Regime.UNKNOWN:
-            regime = state.predicted_regime
-        predicted = state.predicted_max_bending_stress_pa
+        predicted = max((p for p in (predicted, state.predicted_max_bending_stress_pa)
+                         if math.isfinite(p)), default=math.nan)
         # NOW beyond the small-rotation limit (the message's validity_exceeded is sticky since
         # start and would latch the alarm forever after one excursion)
         validity = bool(state.max_slope_squared > state.validity_limit)
-    if stability.regime == Regime.STATIC_BUCKLING:
-        regime = Regime.STATIC_BUCKLING
     stresses = [s for s in (predicted, simulated_stress_pa) if math.isfinite(s)]
     stress = max(stresses) if stresses else math.nan
     util = stress / yield_stress_pa if math.isfinite(stress) else math.nan

@@ -1,4 +1,4 @@
-"""Stability assessment at a heave point, and the record types passed along the monitor chain.
+"""Stability assessment at a heave point (the records it fills live in monitor/records.py).
 
 ``assess_stability`` answers the monitor's first question for an estimated heave point
 (Omega, a): is the straight riser stable (Floquet map, paper section 3, eqs. 9-16), how far
@@ -26,69 +26,13 @@ Regime rule (documented in docs/nodes.md):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-
 import numpy as np
 
 from ..physics.model.regime import Regime
+from .records import LookAhead, RiserStateSummary, StabilityResult  # noqa: F401
 
 #: Section 4.3: below this frequency local buckling pulses do not amplify each other.
 SUBCRITICAL_MAX_FREQUENCY_RAD_S = 0.5
-
-
-@dataclass(frozen=True)
-class StabilityResult:
-    """Mirror of riser_msgs/StabilityAssessment (NaN = unknown)."""
-
-    stamp_s: float
-    amplitude_m: float
-    frequency_rad_s: float
-    max_multiplier: float
-    growth_rate_per_s: float
-    stable: bool
-    amplitude_margin_m: float
-    critical_set_down_m: float
-    static_margin_m: float
-    regime: Regime
-    map_name: str = ""
-    map_fingerprint: str = ""
-    tension_model: str = ""
-    outside_map: bool = False
-
-
-@dataclass(frozen=True)
-class LookAhead:
-    """Dynamic equilibrium predicted if the current sea state persists (NaN = unknown)."""
-
-    max_deflection_m: float = math.nan
-    max_bending_stress_pa: float = math.nan
-    regime: Regime = Regime.UNKNOWN
-    validity_exceeded: bool = False
-    source: str = "none"              # "equilibrium_map", "forward_run" or "none"
-
-
-@dataclass(frozen=True)
-class RiserStateSummary:
-    """Mirror of riser_msgs/RiserState."""
-
-    stamp_s: float
-    simulated_time_s: float
-    heave_m: float
-    depth_m: np.ndarray = field(repr=False)
-    deflection_m: np.ndarray = field(repr=False)
-    bending_stress_pa: np.ndarray = field(repr=False)
-    max_deflection_m: float = 0.0
-    max_deflection_depth_m: float = 0.0
-    max_bending_stress_pa: float = 0.0
-    max_bending_stress_depth_m: float = 0.0
-    peak_deflection_m: float = 0.0
-    peak_bending_stress_pa: float = 0.0
-    max_slope_squared: float = 0.0
-    validity_exceeded: bool = False
-    validity_limit: float = 0.2
-    predicted_max_deflection_m: float = math.nan
-    predicted_max_bending_stress_pa: float = math.nan
-    predicted_regime: Regime = Regime.UNKNOWN
 
 
 def amplitude_margin_m(grid, omega_rad_s: float, amplitude_m: float,
@@ -155,12 +99,16 @@ def assess_stability(floquet_map, critical_set_down_m: float, stamp_s: float, om
     static_margin = critical_set_down_m - amplitude_m
     outside = look.outside_map
     regime = None
-    if equilibrium_map is not None and "regime" in equilibrium_map.variables:
-        eq = equilibrium_map.lookup(omega_rad_s, amplitude_m, names=["regime"])
-        regime = Regime(int(eq.values["regime"]))
-        outside = outside or eq.outside_map
-        if omega_rad_s < equilibrium_map.omega_rad_s[0] and static_margin < 0.0:
-            regime = Regime.STATIC_BUCKLING
+    look = LookAhead()
+    if equilibrium_map is not None:
+        # the chain's one lookup of the equilibrium map: regime and look-ahead together
+        look = look_ahead_from_map(equilibrium_map, omega_rad_s, amplitude_m)
+        if "regime" in equilibrium_map.variables:
+            regime = look.regime
+            outside = outside or look.outside_map
+            # the static override, applied here and nowhere else
+            if omega_rad_s < equilibrium_map.omega_rad_s[0] and static_margin < 0.0:
+                regime = Regime.STATIC_BUCKLING
     if regime is None:
         regime = regime_from_floquet(stable, static_margin, omega_rad_s,
                                      float(floquet_map.omega_rad_s[0]),
@@ -170,7 +118,10 @@ def assess_stability(floquet_map, critical_set_down_m: float, stamp_s: float, om
                            amplitude_margin_m=margin, critical_set_down_m=critical_set_down_m,
                            static_margin_m=static_margin, regime=regime, map_name=map_name,
                            map_fingerprint=floquet_map.fingerprint,
-                           tension_model=params.tension_model, outside_map=bool(outside))
+                           tension_model=params.tension_model, outside_map=bool(outside),
+                           predicted_max_deflection_m=look.max_deflection_m,
+                           predicted_max_bending_stress_pa=look.max_bending_stress_pa,
+                           predicted_validity_exceeded=look.validity_exceeded)
 
 
 def look_ahead_from_map(equilibrium_map, omega_rad_s: float, amplitude_m: float) -> LookAhead:
@@ -185,4 +136,5 @@ def look_ahead_from_map(equilibrium_map, omega_rad_s: float, amplitude_m: float)
     validity = bool(v.get("validity_exceeded_in_equilibrium", v.get("validity_exceeded", 0)))
     return LookAhead(max_deflection_m=float(v.get("max_deflection_m", math.nan)),
                      max_bending_stress_pa=float(v.get("max_bending_stress_pa", math.nan)),
-                     regime=regime, validity_exceeded=validity, source="equilibrium_map")
+                     regime=regime, validity_exceeded=validity, source="equilibrium_map",
+                     outside_map=bool(look.outside_map))

@@ -1,19 +1,27 @@
-"""The whole monitor chain as plain Python (no rclpy): heave -> estimate -> stability -> state -> alarm.
+"""The monitoring chain as plain Python (no rclpy): heave -> estimate -> stability -> state -> alarm.
 
-The ROS nodes (``riser_monitor.nodes``) wrap exactly these stages, one stage per node, and the
-offline bag analysis (issue 6) runs :class:`MonitorPipeline` on a recorded heave topic, so a
-replayed event gets the same verdicts live and offline.  Everything runs on DATA time (the
-heave stamps): deterministic, and as fast as the CPU allows.
+Each stage is one object with a typed input and output record (monitor/records.py), and each
+decision is made in exactly one stage.  The ROS nodes (``riser_monitor.nodes``) wrap exactly
+these stages, one stage per node (the node converts messages, calls the stage, publishes), and
+the offline bag analysis runs :class:`MonitorPipeline` on a recorded heave topic, so a replayed
+event gets the same verdicts live and offline.  Everything runs on DATA time (the heave
+stamps): deterministic, and as fast as the CPU allows.  docs/architecture.md draws it.
 
-Stages
-------
-:class:`EstimatorStage`   screens samples, fits the sliding window every ``estimate_period_s``
-                          (monitor/heave.py).
-:class:`StabilityStage`   looks the Floquet map, the critical set-down and (when present) the
-                          equilibrium map up at the heave point (monitor/assessment.py).
-:class:`SimulatorStage`   drives the nonlinear finite-difference riser (physics/nonlinear/fdm.py) with the
-                          MEASURED, screened heave samples, plus the look-ahead.
-:class:`AlarmLogic`       policy and hysteresis (monitor/alarm_logic.py).
+Stages (input -> output)
+------------------------
+:class:`EstimatorStage`  raw (t, h) -> screened samples, and every ``estimate_period_s`` one
+                         fit of the sliding window: HeaveEstimate (monitor/heave.py).
+:class:`StabilityStage`  HeaveEstimate -> StabilityResult: THE heave point (a, Omega), the
+                         Floquet map, the critical set-down, and the one equilibrium-map lookup
+                         (regime, static override, map look-ahead) (monitor/assessment.py).
+:class:`SimulatorStage`  screened samples + HeaveEstimate (mean, harmonic fit) +
+                         StabilityResult (map look-ahead) -> RiserStateSummary: the nonlinear
+                         finite-difference riser (physics/nonlinear/fdm.py) driven by the
+                         MEASURED heave, plus the forward-run look-ahead.
+:class:`AlarmLogic`      HeaveEstimate + StabilityResult + RiserStateSummary -> AlarmOutput:
+                         policy and hysteresis (monitor/alarm_logic.py).
+:class:`DataClock`       the one "data clock" (newest stamp + time since it arrived) of the
+                         live nodes.
 
 Usage::
 
@@ -28,62 +36,18 @@ from __future__ import annotations
 import copy
 import math
 import sys
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from .alarm_logic import AlarmLogic, AlarmOutput, AlarmPolicy
-from .assessment import (LookAhead, RiserStateSummary, StabilityResult, assess_stability,
-                                 look_ahead_from_map)
 from ..maps.store import GridMap, MapMismatchError
-from .heave import HeaveEstimate, HeaveEstimatorConfig, HeaveWindow, harmonic_share
 from ..physics.model.params import RiserParams
 from ..physics.model.regime import Regime
-
-HEAVE_POINTS = ("auto", "harmonic", "spectral")
-LOOKAHEADS = ("auto", "map", "forward", "none")
-
-
-@dataclass(frozen=True, kw_only=True)
-class MonitorConfig:
-    """Settings of the monitor chain (SI units); ROS parameters map onto these one to one."""
-
-    estimator: HeaveEstimatorConfig = field(default_factory=HeaveEstimatorConfig)
-    alarm: AlarmPolicy = field(default_factory=AlarmPolicy)
-    estimate_period_s: float = 1.0      # [s] data time between estimates (and alarm updates)
-    heave_point: str = "auto"           # which (a, Omega) is looked up: harmonic fit, spectral, auto
-    min_harmonic_fraction: float = 0.5  # [-] auto: harmonic fit when R^2 >= this, else spectral
-    floquet_map_path: str = ""          # "" -> the shipped map matching the riser
-    equilibrium_map_path: str = ""      # "" -> the shipped one if present
-    use_equilibrium_map: bool = True    # [-]
-    simulate: bool = True               # [-] run the real-time nonlinear simulator
-    state_period_s: float = 1.0         # [s] data time between simulator advances / states
-    segments: int = 400                 # [-] finite-difference segments S (paper section 4.1)
-    initial_amplitude: float = 1.0e-5   # [-] eta_hat of eq. (20): seed w = eta_hat L sin(pi z/L)
-    stations: int = 101                 # [-] depth stations published in RiserState
-    subtract_mean: bool = True          # [-] drive the model with heave minus the estimated mean
-    max_bridge_s: float = 30.0          # [s] longer sample gaps restart the heave buffer
-    lookahead: str = "auto"             # equilibrium map, forward run, auto (map else forward), none
-    lookahead_horizon_s: float = 600.0  # [s] forward run length (prediction = peak of its 2nd half)
-    lookahead_period_s: float = 60.0    # [s] data time between forward runs
-
-    def __post_init__(self):
-        for name in ("estimate_period_s", "state_period_s", "max_bridge_s",
-                     "lookahead_horizon_s", "lookahead_period_s", "initial_amplitude"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
-        if self.heave_point not in HEAVE_POINTS:
-            raise ValueError(f"heave_point must be one of {HEAVE_POINTS}, got {self.heave_point!r}")
-        if self.lookahead not in LOOKAHEADS:
-            raise ValueError(f"lookahead must be one of {LOOKAHEADS}, got {self.lookahead!r}")
-        if not 0.0 <= self.min_harmonic_fraction <= 1.0:
-            raise ValueError("min_harmonic_fraction must lie in [0, 1]")
-        for name in ("segments", "stations"):
-            v = getattr(self, name)
-            if not isinstance(v, int) or isinstance(v, bool) or v < 4:
-                raise ValueError(f"{name} must be an integer >= 4, got {v!r}")
+from .alarm_logic import AlarmLogic
+from .assessment import assess_stability
+from .config import HEAVE_POINTS, LOOKAHEADS, MonitorConfig  # noqa: F401  (re-exported)
+from .heave import HeaveEstimatorConfig, HeaveWindow, harmonic_share
+from .records import AlarmOutput, HeaveEstimate, LookAhead, RiserStateSummary, StabilityResult
 
 
 # ---------------------------------------------------------------------------------------
@@ -141,16 +105,52 @@ def check_map(grid: GridMap, params: RiserParams, what: str) -> None:
 
 
 # ---------------------------------------------------------------------------------------
+# the data clock
+# ---------------------------------------------------------------------------------------
+class DataClock:
+    """Data time of a live node: the newest heave stamp plus the time since it arrived.
+
+    Sensor and monitor clocks need not agree: only the node clock's *elapsed* time is added.
+    Offline there is no arrival time; :meth:`MonitorPipeline.tick` is given data time directly.
+    """
+
+    def __init__(self):
+        self.stamp_s = math.nan          # newest data stamp seen [s]
+        self.arrived_s = math.nan        # node-clock time it arrived [s]
+
+    def saw(self, stamp_s: float, clock_s: float) -> None:
+        if math.isfinite(stamp_s) and not (stamp_s <= self.stamp_s):
+            self.stamp_s = stamp_s
+            self.arrived_s = clock_s
+
+    @property
+    def seen(self) -> bool:
+        """A stamp has been seen."""
+        return math.isfinite(self.stamp_s)
+
+    def silent_s(self, clock_s: float) -> float:
+        """Node-clock seconds since the newest stamp arrived (inf before any)."""
+        return clock_s - self.arrived_s if math.isfinite(self.arrived_s) else math.inf
+
+    def now_s(self, clock_s: float) -> float:
+        """Extrapolated data time (NaN before any stamp)."""
+        if not math.isfinite(self.stamp_s):
+            return math.nan
+        return self.stamp_s + max(0.0, clock_s - self.arrived_s)
+
+
+# ---------------------------------------------------------------------------------------
 # stages
 # ---------------------------------------------------------------------------------------
 class EstimatorStage:
-    """Screening + sliding-window fit, one estimate every ``period_s`` of data time."""
+    """raw (t, h) -> screened samples; one fit of the window every ``period_s`` of data time."""
 
     def __init__(self, config: HeaveEstimatorConfig, period_s: float):
         self.window = HeaveWindow(config)
         self.period_s = float(period_s)
         self._next_s = -math.inf
         self.latest: HeaveEstimate | None = None
+        self.fits = 0                     # estimates computed (a test counts one per period)
 
     def push(self, t_s: float, h_m: float) -> list:
         """Screen a raw sample; returns the samples it made accepted."""
@@ -161,8 +161,13 @@ class EstimatorStage:
 
     def estimate(self, now_s: float | None = None) -> HeaveEstimate:
         est = self.window.estimate(now_s)
-        base = self.window.newest_stamp_s if now_s is None else max(now_s, self.window.newest_stamp_s)
-        self._next_s = base + self.period_s
+        self.fits += 1
+        if now_s is None:
+            # the data-time schedule: the next estimate one period after this sample.  An
+            # estimate at an extrapolated clock (``now_s``: the sensor is silent) leaves it
+            # alone, so the samples that follow are judged at the same instants as a replay
+            # of the same samples, whatever the wall clock did meanwhile.
+            self._next_s = self.window.newest_stamp_s + self.period_s
         if not math.isfinite(est.stamp_s) and math.isfinite(self.window.newest_stamp_s):
             # an empty window: stamp with the newest sample ever seen (never with "now", so a
             # drained estimate does not look like fresh heave downstream)
@@ -192,21 +197,52 @@ def heave_point(est: HeaveEstimate, mode: str, min_harmonic_fraction: float) -> 
 
 
 class StabilityStage:
-    """Map lookups at the estimated heave point."""
+    """HeaveEstimate -> StabilityResult: map lookups at THE heave point (chosen here only)."""
 
-    def __init__(self, params: RiserParams, floquet_map: GridMap, critical_set_down_m: float, *,
+    def __init__(self, params: RiserParams, floquet_map: GridMap,
+                 critical_set_down_m: float | None = None, *,
                  equilibrium_map: GridMap | None = None, map_name: str = "",
-                 heave_point_mode: str = "auto", min_harmonic_fraction: float = 0.5):
+                 heave_point_mode: str = "auto", min_harmonic_fraction: float = 0.5,
+                 equilibrium_note: str = ""):
         check_map(floquet_map, params, "Floquet")
         if equilibrium_map is not None:
             check_map(equilibrium_map, params, "equilibrium")
+        if critical_set_down_m is None:
+            from ..physics.linear.buckling import critical_set_down_m as _critical
+            critical_set_down_m = _critical(params)
         self.params = params
         self.floquet_map = floquet_map
         self.equilibrium_map = equilibrium_map
+        self.equilibrium_note = equilibrium_note
         self.critical_set_down_m = float(critical_set_down_m)
-        self.map_name = map_name or "floquet map"
+        self.map_name = map_name or _map_name(floquet_map, "")
         self.mode = heave_point_mode
         self.min_harmonic_fraction = float(min_harmonic_fraction)
+
+    @classmethod
+    def from_config(cls, params: RiserParams, config: MonitorConfig, *,
+                    floquet_map: GridMap | None = None, equilibrium_map: GridMap | None = None,
+                    critical_set_down_m: float | None = None) -> "StabilityStage":
+        """Load the maps ``config`` names (or the shipped ones for ``params``), once."""
+        name, note = "", ""
+        if floquet_map is None:
+            floquet_map, name = load_floquet(params, config.floquet_map_path)
+        if equilibrium_map is None:
+            if config.use_equilibrium_map:
+                equilibrium_map, note = load_equilibrium(params, config.equilibrium_map_path)
+            else:
+                note = "disabled (use_equilibrium_map false)"
+        return cls(params, floquet_map, critical_set_down_m, equilibrium_map=equilibrium_map,
+                   map_name=name, heave_point_mode=config.heave_point,
+                   min_harmonic_fraction=config.min_harmonic_fraction, equilibrium_note=note)
+
+    def maps_used(self) -> dict:
+        """Names and fingerprints of the maps this stage answers from (for the bag record)."""
+        out = {"floquet": {"name": self.map_name, "fingerprint": self.floquet_map.fingerprint}}
+        if self.equilibrium_map is not None:
+            out["equilibrium"] = {"name": self.equilibrium_note or _map_name(self.equilibrium_map, ""),
+                                  "fingerprint": self.equilibrium_map.fingerprint}
+        return out
 
     def assess(self, est: HeaveEstimate) -> StabilityResult | None:
         """None for an invalid estimate (nothing trustworthy to look up)."""
@@ -218,27 +254,22 @@ class StabilityStage:
 
 
 class SimulatorStage:
-    """The nonlinear riser driven by measured heave samples, and the look-ahead."""
+    """Screened samples (+ estimate, stability) -> RiserStateSummary: the nonlinear riser driven
+    by the measured heave, with the look-ahead (map from the StabilityResult, or a forward run)."""
 
-    def __init__(self, params: RiserParams, config: MonitorConfig,
-                 equilibrium_map: GridMap | None = None):
-        from ..physics.nonlinear.fdm import RiserSimulator
+    def __init__(self, params: RiserParams, config: MonitorConfig):
+        from ..physics.nonlinear.fdm import VALIDITY_SLOPE_SQUARED, RiserSimulator
 
         self.params = params
         self.config = config
         self.sim = RiserSimulator(params, segments=config.segments,
                                   initial_amplitude=config.initial_amplitude)
+        self.validity_limit = VALIDITY_SLOPE_SQUARED
         S = self.sim.segments
         self.station_index = np.unique(np.round(np.linspace(0, S, min(config.stations, S + 1)))
                                        .astype(int))
         self.depth_m = self.sim.z_m[self.station_index]
-        self.equilibrium_map = equilibrium_map
-        mode = config.lookahead
-        if mode == "auto":
-            mode = "map" if equilibrium_map is not None else "forward"
-        if mode == "map" and equilibrium_map is None:
-            mode = "none"
-        self.lookahead_mode = mode
+        self.lookahead_mode = config.lookahead   # "auto" resolves on the first stability result
         self._t0 = math.nan                # data time of simulated time 0
         self._tb: list = []                # buffered sample times (data time)
         self._hb: list = []
@@ -246,7 +277,6 @@ class SimulatorStage:
         self._next_state_s = -math.inf
         self._next_forward_s = -math.inf
         self.look = LookAhead()
-        self._forward = None
 
     @property
     def sim_data_time_s(self) -> float:
@@ -268,13 +298,22 @@ class SimulatorStage:
             self._tb.append(t)
             self._hb.append(h - self._mean_m)
 
-    def set_estimate(self, est: HeaveEstimate, a_m: float = math.nan,
-                     omega_rad_s: float = math.nan) -> None:
-        """A new estimate: its mean (subtracted from later samples) and the map look-ahead."""
+    def observe(self, est: HeaveEstimate, stability: StabilityResult | None) -> None:
+        """A new estimate (its mean is subtracted from later samples) and the stability result
+        answering it (None for an invalid estimate): update the look-ahead."""
         if est.valid and self.config.subtract_mean and math.isfinite(est.mean_m):
             self._mean_m = est.mean_m
-        if self.lookahead_mode == "map" and math.isfinite(a_m):
-            self.look = look_ahead_from_map(self.equilibrium_map, omega_rad_s, a_m)
+        if stability is None:
+            return
+        if self.lookahead_mode == "auto":
+            self.lookahead_mode = ("map" if math.isfinite(stability.predicted_max_bending_stress_pa)
+                                   else "forward")
+        if self.lookahead_mode == "map":
+            self.look = LookAhead(max_deflection_m=stability.predicted_max_deflection_m,
+                                  max_bending_stress_pa=stability.predicted_max_bending_stress_pa,
+                                  regime=stability.regime,
+                                  validity_exceeded=stability.predicted_validity_exceeded,
+                                  source="equilibrium_map")
         elif self.lookahead_mode == "forward" and est.valid and est.stamp_s >= self._next_forward_s:
             self._next_forward_s = est.stamp_s + self.config.lookahead_period_s
             self.look = self._forward_run(est)
@@ -329,7 +368,7 @@ class SimulatorStage:
             peak_deflection_m=sim.peak_deflection_m, peak_bending_stress_pa=sim.peak_bending_stress_pa,
             max_slope_squared=sim.max_slope_squared,
             validity_exceeded=bool(sim.validity_exceeded),
-            validity_limit=0.2,
+            validity_limit=self.validity_limit,
             predicted_max_deflection_m=look.max_deflection_m,
             predicted_max_bending_stress_pa=look.max_bending_stress_pa,
             predicted_regime=look.regime)
@@ -371,24 +410,12 @@ class MonitorPipeline:
                  critical_set_down_m: float | None = None):
         self.params = params
         self.config = config = config or MonitorConfig()
-        name = ""
-        if floquet_map is None:
-            floquet_map, name = load_floquet(params, config.floquet_map_path)
-        self.equilibrium_note = ""
-        if equilibrium_map is None and config.use_equilibrium_map:
-            equilibrium_map, self.equilibrium_note = load_equilibrium(
-                params, config.equilibrium_map_path)
-        if critical_set_down_m is None:
-            from ..physics.linear.buckling import critical_set_down_m as _crit
-            critical_set_down_m = _crit(params)
         self.estimator = EstimatorStage(config.estimator, config.estimate_period_s)
-        self.stability = StabilityStage(params, floquet_map, critical_set_down_m,
-                                        equilibrium_map=equilibrium_map,
-                                        map_name=name or _map_name(floquet_map, ""),
-                                        heave_point_mode=config.heave_point,
-                                        min_harmonic_fraction=config.min_harmonic_fraction)
-        self.simulator = (SimulatorStage(params, config, equilibrium_map)
-                          if config.simulate else None)
+        self.stability = StabilityStage.from_config(
+            params, config, floquet_map=floquet_map, equilibrium_map=equilibrium_map,
+            critical_set_down_m=critical_set_down_m)
+        self.equilibrium_note = self.stability.equilibrium_note
+        self.simulator = SimulatorStage(params, config) if config.simulate else None
         self.alarm = AlarmLogic(config.alarm, params.yield_stress_pa)
         self.latest_alarm: AlarmOutput | None = None
 
@@ -420,8 +447,7 @@ class MonitorPipeline:
         self.alarm.on_estimate(est)
         st = self.stability.assess(est)
         if self.simulator is not None:
-            a, om = (st.amplitude_m, st.frequency_rad_s) if st is not None else (math.nan, math.nan)
-            self.simulator.set_estimate(est, a, om)
+            self.simulator.observe(est, st)
         if st is not None:
             self.alarm.on_stability(st)
             out.append(st)

@@ -38,6 +38,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import minimize_scalar
 
+from ..settings import setting, validate_fields
+from .records import HeaveEstimate  # noqa: F401  (the record lives in records.py)
+
 #: 3 periods of the lowest frequency of interest (paper Fig. 2: 0.1 rad/s -> 62.8 s) is
 #: 188.5 s; 200 s keeps >= 3 periods there and a Lomb-Scargle resolution 2 pi / T of
 #: 0.031 rad/s, well inside the refinement bracket.
@@ -50,73 +53,49 @@ REJECT_REASONS = ("nonfinite", "out_of_range", "duplicate", "out_of_order", "spi
 class HeaveEstimatorConfig:
     """Settings of the sliding-window heave estimator (SI units)."""
 
-    window_s: float = DEFAULT_WINDOW_S        # [s] length of the sliding window
-    min_frequency_rad_s: float = 0.05         # [rad/s] lowest frequency searched
-    max_frequency_rad_s: float = 3.0          # [rad/s] highest frequency searched (capped at Nyquist)
-    oversampling: float = 4.0                 # [-] FFT zero padding: grid spacing <= 2 pi / (T * oversampling)
-    smoothing_bins: int = 3                   # [-] boxcar width, in unpadded FFT bins, of the peak-frequency spectrum
-    max_abs_heave_m: float = 50.0             # [m] samples beyond are rejected as impossible
-    spike_threshold: float = 6.0              # [-] robust z-score above which a sample is suspect
-    max_spike_samples: int = 3                # [-] longest run of suspects still called a spike
-    min_spike_reference: int = 20             # [-] accepted samples needed before spikes are tested
-    gap_min_s: float = 1.5                    # [s] a spacing above max(gap_min_s, gap_factor * median dt) is a gap
-    gap_factor: float = 5.0                   # [-]
-    min_samples: int = 16                     # [-] fewer accepted samples: no estimate
-    min_coverage: float = 0.3                 # [-] data-covered fraction of the window needed for valid
-    full_coverage: float = 0.9                # [-] coverage from which the quality is not reduced
-    min_periods: float = 2.0                  # [-] fitted periods inside the data span needed for valid
-    min_quality: float = 0.3                  # [-] quality below this: not valid
+    window_s: float = setting(DEFAULT_WINDOW_S, unit="s", minimum=1.0, maximum=7200.0,
+                              description="sliding window; at least min_periods periods of "
+                              "the lowest frequency of interest (0.1 rad/s: 3 periods = 188 s)")
+    min_frequency_rad_s: float = setting(0.05, unit="rad/s", minimum=0.0, exclusive_minimum=True,
+                                         description="lowest heave frequency searched")
+    max_frequency_rad_s: float = setting(3.0, unit="rad/s", minimum=0.0, exclusive_minimum=True,
+                                         description="highest heave frequency searched "
+                                         "(capped at Nyquist)")
+    oversampling: float = setting(4.0, unit="-", minimum=0.0, exclusive_minimum=True, ros=False,
+                                  description="FFT zero padding: grid spacing <= 2 pi / (T x this)")
+    smoothing_bins: int = setting(3, unit="-", integer=True, minimum=1, ros=False,
+                                  description="boxcar width, in unpadded FFT bins, of the "
+                                  "peak-frequency spectrum")
+    max_abs_heave_m: float = setting(50.0, unit="m", minimum=0.0, exclusive_minimum=True,
+                                     description="samples with |h| above are rejected as impossible")
+    spike_threshold: float = setting(6.0, unit="-", minimum=0.0, exclusive_minimum=True,
+                                     description="robust z-score (median/MAD) above which a "
+                                     "sample is a spike suspect")
+    max_spike_samples: int = setting(3, unit="-", integer=True, minimum=1, maximum=100,
+                                     description="longest run of suspects still rejected as a spike")
+    min_spike_reference: int = setting(20, unit="-", integer=True, minimum=1, ros=False,
+                                       description="accepted samples needed before spikes are tested")
+    gap_min_s: float = setting(1.5, unit="s", minimum=0.0, exclusive_minimum=True,
+                               description="a spacing above max(gap_min_s, gap_factor x median "
+                               "dt) is a gap")
+    gap_factor: float = setting(5.0, unit="-", minimum=0.0, exclusive_minimum=True, ros=False,
+                                description="gap threshold in median sample spacings")
+    min_samples: int = setting(16, unit="-", integer=True, minimum=4, ros=False,
+                               description="fewer accepted samples: no estimate")
+    min_coverage: float = setting(0.3, unit="-", minimum=0.0, maximum=1.0,
+                                  description="data-covered share of the window needed for a "
+                                  "valid estimate")
+    full_coverage: float = setting(0.9, unit="-", minimum=0.0, maximum=1.0,
+                                   description="coverage from which the quality is not reduced")
+    min_periods: float = setting(2.0, unit="-", minimum=0.0,
+                                 description="fitted periods in the data needed for a valid estimate")
+    min_quality: float = setting(0.3, unit="-", minimum=0.0, maximum=1.0,
+                                 description="quality below which the estimate is not valid")
 
     def __post_init__(self) -> None:
-        for name in ("window_s", "min_frequency_rad_s", "max_frequency_rad_s", "oversampling",
-                     "max_abs_heave_m", "spike_threshold", "gap_min_s", "gap_factor"):
-            v = getattr(self, name)
-            if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v) or v <= 0:
-                raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
+        validate_fields(self)
         if self.max_frequency_rad_s <= self.min_frequency_rad_s:
             raise ValueError("max_frequency_rad_s must exceed min_frequency_rad_s")
-        for name in ("smoothing_bins", "max_spike_samples", "min_spike_reference", "min_samples"):
-            v = getattr(self, name)
-            if not isinstance(v, int) or isinstance(v, bool) or v < 1:
-                raise ValueError(f"{name} must be an integer >= 1, got {v!r}")
-        if self.min_samples < 4:
-            raise ValueError(f"min_samples must be >= 4, got {self.min_samples!r}")
-        for name in ("min_coverage", "min_quality", "full_coverage"):
-            v = getattr(self, name)
-            if not (0.0 <= v <= 1.0):
-                raise ValueError(f"{name} must lie in [0, 1], got {v!r}")
-        if self.min_periods < 0:
-            raise ValueError(f"min_periods must be >= 0, got {self.min_periods!r}")
-
-
-@dataclass(frozen=True)
-class HeaveEstimate:
-    """One estimate over the window (mirrors riser_msgs/HeaveEstimate; NaN = unknown)."""
-
-    stamp_s: float                    # time of the newest sample used [s]
-    amplitude_m: float                # a [m]
-    frequency_rad_s: float            # Omega [rad/s]
-    period_s: float                   # 2 pi / Omega [s]
-    mean_m: float                     # mean heave [m]
-    phase_rad: float                  # h ~ mean + a sin(Omega (t - stamp_s) + phase)
-    significant_amplitude_m: float    # 2 std(h) [m]
-    peak_frequency_rad_s: float       # spectral peak [rad/s]
-    window_s: float                   # window length [s]
-    sample_count: int                 # accepted samples in the window
-    rejected_count: int               # rejected samples whose stamps fell in the window
-    rejected_total: int               # rejected since start
-    sample_rate_hz: float             # median rate [Hz]
-    gap_s: float                      # longest spacing between accepted samples [s]
-    coverage: float                   # data-covered fraction of the window [-]
-    harmonic_fraction: float          # variance explained by the sine fit, R^2 [-]
-    quality: float                    # 0..1
-    valid: bool
-    reason: str = ""                  # why not valid ("" when valid)
-
-    def heave_at(self, t_s):
-        """The harmonic fit evaluated at absolute time(s) ``t_s`` [m]."""
-        return self.mean_m + self.amplitude_m * np.sin(
-            self.frequency_rad_s * (np.asarray(t_s, dtype=float) - self.stamp_s) + self.phase_rad)
 
 
 def invalid_estimate(stamp_s: float, window_s: float, rejected_total: int, reason: str,

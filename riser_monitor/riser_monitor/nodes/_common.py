@@ -1,10 +1,13 @@
 """Shared pieces of the riser_monitor nodes: parameter declaration, QoS, heave input, main().
 
-Parameters are declared once, each with a ``ParameterDescriptor`` (description with the unit,
-ranges where they help, ``read_only`` for structural ones), then frozen into the physics
-dataclasses (``RiserParams``, ``HeaveEstimatorConfig``, ``AlarmPolicy``, ``MonitorConfig``).
-The riser itself is ``riser.<field>`` (fields of RiserParams, SI units, Table 1 defaults),
-read-only; ``riser.compensator_stiffness_n_m <= 0`` means eq. (17), k = L W_a / a_c.
+Chain settings are not written here: each is one field of ``RiserParams`` (``riser.<field>``),
+``MonitorConfig``, ``HeaveEstimatorConfig`` (``estimator.<field>``) or ``AlarmPolicy``
+(``alarm.<field>``) declared with ``riser_monitor.settings.setting`` (unit, range, description,
+owner node), and :func:`declare_fields` generates the typed, read-only ``ParameterDescriptor``
+from it and freezes the values back into the dataclass (validated there).
+``riser.compensator_stiffness_n_m <= 0`` means eq. (17), k = L W_a / a_c.  A value of the wrong
+type, or a name no node of the process declares (:func:`check_overrides`), is refused at start-up
+with a message naming it.
 """
 from __future__ import annotations
 
@@ -13,15 +16,20 @@ import math
 import sys
 from pathlib import Path
 
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
-from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
+from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
+                                ParameterType)
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from .. import settings
 from ..monitor.alarm_logic import AlarmPolicy
+from ..monitor.config import MonitorConfig
 from ..monitor.heave import HeaveEstimatorConfig
 from ..physics.model.params import RiserParams
 
 #: Topic names (relative: ``-r __ns:=/riser_a`` relocates the suite; /diagnostics is absolute)
 HEAVE_TOPIC = "platform/heave"
+SCREENED_TOPIC = "heave/screened"      # the estimator's accepted samples (drive the simulator)
 ESTIMATE_TOPIC = "heave/estimate"
 STABILITY_TOPIC = "riser/stability"
 STATE_TOPIC = "riser/state"
@@ -30,27 +38,6 @@ MARKER_TOPIC = "riser/markers"
 DIAGNOSTICS_TOPIC = "/diagnostics"
 
 INPUT_TYPES = ("pointstamped", "float64")
-
-_RISER_DOC = {
-    "youngs_modulus_pa": "E, Young's modulus [Pa]",
-    "length_m": "L, riser length = water depth [m]",
-    "outer_diameter_m": "D_o, outer diameter [m]",
-    "inner_diameter_m": "D_i, inner diameter [m]",
-    "mass_per_length_kg_m": "M, mass per length incl. internal fluid and added mass [kg/m]",
-    "submerged_weight_n_m": "W_a, submerged weight per length [N/m]",
-    "pretension_factor": "f, top tension = f W_a L [-]",
-    "water_density_kg_m3": "rho_f, sea water density [kg/m^3]",
-    "water_viscosity_pa_s": "mu, dynamic viscosity of water [kg/(m s)]",
-    "a1": "A1, linear (viscous) drag constant [-]",
-    "a2": "A2, quadratic drag constant [-]",
-    "critical_amplitude_m": "a_c, compensator design heave of eq. (17) [m]",
-    "compensator_stiffness_n_m": "k, heave compensator stiffness [N/m]; <= 0: L W_a / a_c (eq. 17)",
-    "yield_stress_pa": "sigma_y, steel yield stress [Pa]",
-    "steel_density_kg_m3": "rho_s, steel density (axial dynamics only) [kg/m^3]",
-    "internal_fluid_density_kg_m3": "rho_i, internal fluid density (axial dynamics only) [kg/m^3]",
-    "tension_model": "inextensible (paper eq. 2) or extensible (issue 7)",
-}
-
 
 def reliable_qos(depth: int = 10) -> QoSProfile:
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
@@ -65,11 +52,11 @@ def sensor_qos(depth: int = 50) -> QoSProfile:
                       durability=DurabilityPolicy.VOLATILE)
 
 
-def declare(node, name: str, default, description: str, *, read_only: bool = False,
-            float_range: tuple | None = None, int_range: tuple | None = None,
-            choices: tuple | None = None):
-    """Declare one parameter with a descriptor; return its value (validated for ``choices``)."""
+def _descriptor(description: str, *, read_only: bool, ptype=None, float_range=None,
+                int_range=None, choices=None, constraints: str = "") -> ParameterDescriptor:
     d = ParameterDescriptor(description=description, read_only=read_only)
+    if ptype is not None:
+        d.type = ptype
     if float_range is not None:
         d.floating_point_range = [FloatingPointRange(from_value=float(float_range[0]),
                                                      to_value=float(float_range[1]), step=0.0)]
@@ -77,109 +64,237 @@ def declare(node, name: str, default, description: str, *, read_only: bool = Fal
         d.integer_range = [IntegerRange(from_value=int(int_range[0]), to_value=int(int_range[1]),
                                         step=1)]
     if choices:
-        d.additional_constraints = "one of: " + ", ".join(choices)
-    numeric = isinstance(default, (int, float)) and not isinstance(default, bool)
-    if numeric:
-        d.dynamic_typing = True          # YAML "13500" and "13500.0" are both fine
-    value = node.declare_parameter(name, default, d).value
-    if numeric:
-        try:
-            value = float(value) if isinstance(default, float) else int(value)
-        except (TypeError, ValueError):
-            raise ValueError(f"parameter {name!r} needs a number, got {value!r}") from None
-        if isinstance(default, int) and float(node.get_parameter(name).value) != value:
-            raise ValueError(f"parameter {name!r} needs an integer, got "
-                             f"{node.get_parameter(name).value!r}")
+        constraints = "one of: " + ", ".join(choices)
+    d.additional_constraints = constraints
+    return d
+
+
+def _declare(node, name: str, default, d: ParameterDescriptor):
+    """declare_parameter with a clear, named refusal of a value of the wrong type."""
+    try:
+        return node.declare_parameter(name, default, d).value
+    except InvalidParameterTypeException as exc:
+        raise ValueError(f"parameter {name!r}: {exc} (declared {_TYPE_WORD.get(d.type, '')})"
+                         ) from None
+    except InvalidParameterValueException as exc:
+        raise ValueError(f"parameter {name!r}: {exc}") from None
+
+
+_TYPE_WORD = {ParameterType.PARAMETER_DOUBLE: "a real number",
+              ParameterType.PARAMETER_INTEGER: "an integer",
+              ParameterType.PARAMETER_BOOL: "true or false",
+              ParameterType.PARAMETER_STRING: "a string"}
+
+
+def _real(name: str, value, unit: str = ""):
+    """A real-number parameter's value: integers are exact reals; anything else is refused."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f"parameter {name!r} needs a real number{f' [{unit}]' if unit else ''}, "
+                         f"got {value!r} ({type(value).__name__})")
+    return float(value)
+
+
+def declare(node, name: str, default, description: str, *, read_only: bool = False,
+            float_range: tuple | None = None, int_range: tuple | None = None,
+            choices: tuple | None = None):
+    """Declare one node-local parameter (not a chain setting) with a typed descriptor.
+
+    Real-number parameters accept an integer (YAML ``13500``): that one case needs
+    ``dynamic_typing`` (rclpy refuses an INTEGER override of a DOUBLE parameter), and the value
+    is checked here instead; every other type is enforced by rclpy and refused by name.
+    """
+    if isinstance(default, float):
+        d = _descriptor(description, read_only=read_only, float_range=float_range)
+        d.dynamic_typing = True
+        value = _real(name, _declare(node, name, default, d))
+        if float_range is not None and not float_range[0] <= value <= float_range[1]:
+            raise ValueError(f"parameter {name!r} must lie in [{float_range[0]:g}, "
+                             f"{float_range[1]:g}], got {value!r}")
+    else:
+        ptype = (ParameterType.PARAMETER_BOOL if isinstance(default, bool) else
+                 ParameterType.PARAMETER_INTEGER if isinstance(default, int) else
+                 ParameterType.PARAMETER_STRING if isinstance(default, str) else None)
+        d = _descriptor(description, read_only=read_only, ptype=ptype, int_range=int_range,
+                        choices=choices)
+        value = _declare(node, name, default, d)
     if choices and value not in choices:
         raise ValueError(f"parameter {name!r} must be one of {choices}, got {value!r}")
     return value
 
 
+def declare_setting(node, name: str, f, *, read_only: bool = True):
+    """Declare the ROS parameter generated from one ``settings.setting`` field; its value."""
+    m = settings.spec(f)
+    default = settings.field_default(f)
+    if m.get("optional") and default is None:
+        default = 0.0                                    # ROS has no None: <= 0 means None
+    lo, hi = m.get("minimum"), m.get("maximum")
+    both = lo is not None and hi is not None
+    constraints = ("" if both else
+                   f"{'>' if m.get('exclusive_minimum') else '>='} {lo:g}" if lo is not None else
+                   f"<= {hi:g}" if hi is not None else "")
+    text = settings.describe(f)
+    if m.get("integer"):
+        d = _descriptor(text, read_only=read_only, ptype=ParameterType.PARAMETER_INTEGER,
+                        int_range=(lo, hi) if both else None, constraints=constraints)
+        value = _declare(node, name, int(default), d)
+    elif isinstance(default, bool):
+        value = _declare(node, name, default, _descriptor(
+            text, read_only=read_only, ptype=ParameterType.PARAMETER_BOOL))
+    elif isinstance(default, str):
+        value = _declare(node, name, default, _descriptor(
+            text, read_only=read_only, ptype=ParameterType.PARAMETER_STRING,
+            choices=m.get("choices")))
+    else:
+        d = _descriptor(text, read_only=read_only, float_range=(lo, hi) if both else None,
+                        constraints=constraints)
+        d.dynamic_typing = True          # an integer is an exact real (YAML 13500); checked below
+        value = _real(name, _declare(node, name, float(default), d), m.get("unit", ""))
+        if m.get("optional") and value <= 0.0:
+            value = None
+    try:
+        settings.check_value(name, value, m)
+    except ValueError as exc:
+        raise ValueError(f"parameter {exc}") from None
+    return value
+
+
+def declare_fields(node, cls, prefix: str = "", *, node_name: str | None = None,
+                   base=None) -> dict:
+    """Declare the parameters generated from the settings dataclass ``cls`` (fields owned by
+    ``node_name``, or all); returns ``{field: value}`` for the fields declared, nested
+    dataclasses built.  Undeclared fields keep ``base``'s (default: cls()) values."""
+    values = {}
+    for f in dataclasses.fields(cls):
+        if settings.is_nested(f):
+            owner = f.metadata.get("node", "")
+            sub_node = None if (node_name is None or owner == node_name) else node_name
+            sub = declare_fields(node, f.default_factory, f"{prefix}{f.name}.",
+                                 node_name=sub_node)
+            if sub:
+                try:
+                    values[f.name] = f.default_factory(**sub)
+                except ValueError as exc:
+                    raise ValueError(f"{prefix}{f.name} parameter: {exc}") from None
+            continue
+        if not f.metadata.get("ros", True):
+            continue
+        if node_name is not None and f.metadata.get("node", "") != node_name:
+            continue
+        values[f.name] = declare_setting(node, prefix + f.name, f)
+    return values
+
+
 def declare_riser(node) -> RiserParams:
     """Declare ``riser.<field>`` (read-only) and freeze them into RiserParams (validated)."""
-    base = RiserParams()
-    values = {}
-    for f in dataclasses.fields(RiserParams):
-        default = getattr(base, f.name)
-        if f.name == "compensator_stiffness_n_m":
-            default = 0.0 if default is None else float(default)
-        elif f.name != "tension_model":
-            default = float(default)
-        values[f.name] = declare(node, f"riser.{f.name}", default,
-                                 _RISER_DOC.get(f.name, f.name), read_only=True)
-    k = values["compensator_stiffness_n_m"]
-    values["compensator_stiffness_n_m"] = None if k is None or k <= 0.0 else float(k)
+    values = declare_fields(node, RiserParams, "riser.")
     try:
         return RiserParams(**values)
     except ValueError as exc:
         raise ValueError(f"riser parameter: {exc}") from None
 
 
-def declare_estimator(node) -> HeaveEstimatorConfig:
-    """Sliding-window estimator settings (read-only)."""
-    c = HeaveEstimatorConfig()
-    kw = dict(
-        window_s=declare(node, "estimator.window_s", c.window_s,
-                         "sliding window [s]; >= 3 periods of the lowest frequency of interest "
-                         "(0.1 rad/s -> 188 s)", read_only=True, float_range=(1.0, 7200.0)),
-        min_frequency_rad_s=declare(node, "estimator.min_frequency_rad_s", c.min_frequency_rad_s,
-                                    "lowest heave frequency searched [rad/s]", read_only=True),
-        max_frequency_rad_s=declare(node, "estimator.max_frequency_rad_s", c.max_frequency_rad_s,
-                                    "highest heave frequency searched [rad/s]", read_only=True),
-        max_abs_heave_m=declare(node, "estimator.max_abs_heave_m", c.max_abs_heave_m,
-                                "samples with |h| above are rejected as impossible [m]",
-                                read_only=True),
-        spike_threshold=declare(node, "estimator.spike_threshold", c.spike_threshold,
-                                "robust z-score (median/MAD) above which a sample is a spike "
-                                "suspect [-]", read_only=True),
-        max_spike_samples=declare(node, "estimator.max_spike_samples", c.max_spike_samples,
-                                  "longest run of suspects still rejected as a spike [-]",
-                                  read_only=True, int_range=(1, 100)),
-        gap_min_s=declare(node, "estimator.gap_min_s", c.gap_min_s,
-                          "shortest spacing counted as a gap [s]", read_only=True),
-        full_coverage=declare(node, "estimator.full_coverage", c.full_coverage,
-                              "coverage from which the quality is not reduced [-]",
-                              read_only=True, float_range=(0.0, 1.0)),
-        min_coverage=declare(node, "estimator.min_coverage", c.min_coverage,
-                             "data-covered share of the window needed for a valid estimate [-]",
-                             read_only=True, float_range=(0.0, 1.0)),
-        min_periods=declare(node, "estimator.min_periods", c.min_periods,
-                            "fitted periods in the data needed for a valid estimate [-]",
-                            read_only=True),
-        min_quality=declare(node, "estimator.min_quality", c.min_quality,
-                            "quality below which the estimate is not valid [-]", read_only=True,
-                            float_range=(0.0, 1.0)),
-    )
+def declare_monitor_config(node, node_name: str) -> MonitorConfig:
+    """The MonitorConfig fields ``node_name`` owns declared as parameters; the rest default."""
+    values = declare_fields(node, MonitorConfig, node_name=node_name)
     try:
-        return HeaveEstimatorConfig(**kw)
+        return MonitorConfig(**values)
     except ValueError as exc:
-        raise ValueError(f"estimator parameter: {exc}") from None
+        raise ValueError(f"parameter: {exc}") from None
+
+
+def declare_estimator(node) -> HeaveEstimatorConfig:
+    """``estimator.*`` (read-only), frozen into HeaveEstimatorConfig."""
+    return declare_monitor_config(node, "heave_estimator").estimator
 
 
 def declare_alarm_policy(node) -> AlarmPolicy:
-    c = AlarmPolicy()
-    doc = {
-        "warn_utilization": "stress utilization above which WARN [-]",
-        "alarm_utilization": "stress utilization above which ALARM [-]",
-        "critical_utilization": "stress utilization at which CRITICAL [-]",
-        "warn_amplitude_margin_m": "WARN when a stable point is closer than this to a boundary [m]",
-        "warn_static_margin_m": "WARN when the static buckling margin is below this [m]",
-        "min_quality": "heave quality below which STALE [-]",
-        "stale_after_s": "no heave for this long -> STALE [s]",
-        "stress_memory_s": "window of the simulated max stress [s]",
-        "rise_updates": "updates a higher level must persist before the alarm rises [-]",
-        "rise_hold_s": "seconds a higher level must persist before the alarm rises [s]",
-        "fall_updates": "updates a lower level must persist before the alarm falls [-]",
-        "fall_hold_s": "seconds a lower level must persist before the alarm falls [s]",
-    }
-    kw = {}
-    for f in dataclasses.fields(AlarmPolicy):
-        default = getattr(c, f.name)
-        kw[f.name] = declare(node, f"alarm.{f.name}", default, doc[f.name], read_only=True)
-    try:
-        return AlarmPolicy(**kw)
-    except ValueError as exc:
-        raise ValueError(f"alarm parameter: {exc}") from None
+    """``alarm.*`` (read-only), frozen into AlarmPolicy."""
+    return declare_monitor_config(node, "alarm").alarm
+
+
+def check_overrides(nodes, extra_known=()) -> None:
+    """Refuse a parameter given to the process that no node of it declares (a misspelt name).
+
+    The shipped config/monitor.yaml names every parameter of the suite; a node started alone
+    ignores the names other suite nodes declare (``extra_known``), never an unknown one.
+    """
+    declared = set(extra_known)
+    given = {}
+    for n in nodes:
+        declared.update(n.list_parameters([], 0).names)
+        # rclpy (Jazzy) has no public accessor for the overrides a node received
+        for name in getattr(n, "_parameter_overrides", {}):
+            given.setdefault(name, n.get_name())
+    unknown = sorted(name for name in given if name not in declared)
+    if unknown:
+        raise ValueError(f"unknown parameter{'s' if len(unknown) > 1 else ''} "
+                         f"{', '.join(repr(u) for u in unknown)}: no node of this process "
+                         "declares it (misspelt? see config/monitor.yaml)")
+
+
+def command_line_parameters(argv) -> list[tuple[str, str]]:
+    """The ``-p name:=value`` rules of ``argv``'s ``--ros-args`` sections, as (name, text)."""
+    out, in_ros, it = [], False, iter(argv)
+    for arg in it:
+        if arg == "--ros-args":
+            in_ros = True
+        elif arg == "--":
+            in_ros = False
+        elif in_ros and arg in ("-p", "--param"):
+            rule = next(it, "")
+            if ":=" in rule:
+                name, text = rule.split(":=", 1)
+                out.append((name.split(":")[-1], text))
+    return out
+
+
+def _same(given, actual) -> bool:
+    if isinstance(given, bool) or isinstance(actual, bool):
+        return given is actual or given == actual and type(given) is type(actual)
+    if isinstance(given, (int, float)) and isinstance(actual, (int, float)):
+        return float(given) == float(actual)
+    if isinstance(given, (list, tuple)) and isinstance(actual, (list, tuple)):
+        return len(given) == len(actual) and all(_same(a, b) for a, b in zip(given, actual))
+    return given == actual
+
+
+def check_command_line(nodes, argv) -> None:
+    """Refuse a ``-p name:=value`` the nodes did not get.
+
+    rcl drops a command-line value whose type differs from the same name's value in a
+    parameters file (``riser.length_m:=abc`` against the shipped ``2000.0``) without a word,
+    and the file's value would win: compare each rule with what the declaring nodes hold.
+    """
+    import yaml
+    for name, text in command_line_parameters(argv):
+        try:
+            given = yaml.safe_load(text)
+        except yaml.YAMLError:
+            given = text
+        for n in nodes:
+            if not n.has_parameter(name):
+                continue
+            actual = n.get_parameter(name).value
+            if not _same(given, actual):
+                kind = n.describe_parameter(name).type
+                raise ValueError(
+                    f"parameter {name!r}: -p {name}:={text} was not applied ({n.get_name()} "
+                    f"holds {actual!r}); it needs {_TYPE_WORD.get(kind, 'another type')}")
+
+
+def shipped_parameter_names() -> set:
+    """The parameter names in the shipped config/monitor.yaml (every suite node's)."""
+    path = default_params_file()
+    if not path:
+        return set()
+    import yaml
+    with open(path) as fh:
+        data = yaml.safe_load(fh) or {}
+    names = set()
+    for section in data.values():
+        names.update((section or {}).get("ros__parameters", {}))
+    return names
 
 
 def default_params_file() -> str:
@@ -217,11 +332,14 @@ def run_nodes(factory, args=None, *, multithreaded=False, on_start=None,
     from rclpy.executors import (ExternalShutdownException, MultiThreadedExecutor,
                                  SingleThreadedExecutor)
 
-    rclpy.init(args=with_default_params(sys.argv if args is None else args))
+    argv = with_default_params(sys.argv if args is None else args)
+    rclpy.init(args=argv)
     nodes = []
     try:
         try:
             nodes = list(factory())
+            check_overrides(nodes, shipped_parameter_names())
+            check_command_line(nodes, argv)
         except Exception as exc:
             rclpy.logging.get_logger("riser_monitor").fatal(f"{refusal}: {exc}")
             return 1

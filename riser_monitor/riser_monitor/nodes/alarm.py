@@ -1,11 +1,11 @@
 """``alarm``: the operator's verdict, riser_msgs/RegimeAlarm on ``riser/alarm`` and ``/diagnostics``.
 
 Combines ``heave/estimate``, ``riser/stability`` and ``riser/state`` with the level policy and
-hysteresis of ``physics.alarm_logic`` (OK / WARN / ALARM / CRITICAL / STALE; see docs/nodes.md).
+hysteresis of ``monitor.alarm_logic`` (OK / WARN / ALARM / CRITICAL / STALE; see docs/nodes.md).
 One update per heave estimate, exactly as the offline pipeline does: on the stability
 assessment that answers a valid estimate, or on the invalid estimate itself.  A timer turns
 the alarm STALE when no estimate arrives: the data clock then runs on as ``newest stamp +
-time since it arrived`` (so sensor and monitor clocks need not agree).  /diagnostics carries
+time since it arrived`` (``monitor.chain.DataClock``; sensor and monitor clocks need not agree).  /diagnostics carries
 one DiagnosticStatus (name ``<namespace>/riser_monitor``, level OK/WARN/ERROR/STALE,
 key-values), published on every update and at ``diagnostics_period_s``.
 """
@@ -19,6 +19,7 @@ from rclpy.node import Node
 
 from .. import conversions
 from ..monitor.alarm_logic import AlarmLogic
+from ..monitor.chain import DataClock
 from . import _common as c
 
 
@@ -26,7 +27,8 @@ class AlarmNode(Node):
     def __init__(self, **kwargs):
         super().__init__(kwargs.pop("node_name", "alarm"), **kwargs)
         self.params = c.declare_riser(self)
-        self.policy = c.declare_alarm_policy(self)
+        self.monitor_config = c.declare_monitor_config(self, "alarm")
+        self.policy = self.monitor_config.alarm
         period = c.declare(self, "diagnostics_period_s", 1.0,
                            "period of /diagnostics and of the staleness check [s]",
                            read_only=True, float_range=(0.01, 3600.0))
@@ -38,8 +40,7 @@ class AlarmNode(Node):
                                      "DiagnosticStatus hardware_id", read_only=True)
         self.logic = AlarmLogic(self.policy, self.params.yield_stress_pa)
         self.latest = None
-        self._data_stamp = math.nan       # newest data time seen
-        self._data_at = math.nan          # node-clock time it arrived
+        self.clock = DataClock()
         self.pub = self.create_publisher(conversions.RegimeAlarmMsg, c.ALARM_TOPIC, c.reliable_qos())
         self.diag_pub = self.create_publisher(DiagnosticArray, c.DIAGNOSTICS_TOPIC, c.reliable_qos())
         q = c.reliable_qos()
@@ -53,20 +54,13 @@ class AlarmNode(Node):
     def _clock_s(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
 
-    def _saw(self, stamp_s: float) -> None:
-        if math.isfinite(stamp_s) and not (stamp_s <= self._data_stamp):
-            self._data_stamp = stamp_s
-            self._data_at = self._clock_s()
-
     def data_now_s(self) -> float:
-        if not math.isfinite(self._data_stamp):
-            return math.nan
-        return self._data_stamp + max(0.0, self._clock_s() - self._data_at)
+        return self.clock.now_s(self._clock_s())
 
     def _on_estimate(self, msg) -> None:
         est = conversions.msg_to_heave_estimate(msg)
         if est.sample_count > 0:
-            self._saw(est.stamp_s)
+            self.clock.saw(est.stamp_s, self._clock_s())
         self.logic.on_estimate(est)
         if not est.valid:
             self._update(est.stamp_s)
@@ -83,7 +77,7 @@ class AlarmNode(Node):
         now = self.data_now_s()
         if not math.isfinite(now):
             return
-        if self.latest is None or self._clock_s() - self._data_at > self.policy.stale_after_s:
+        if self.latest is None or self.clock.silent_s(self._clock_s()) > self.policy.stale_after_s:
             self._update(now)
         elif self.latest is not None:
             self.diag_pub.publish(conversions.alarm_to_diagnostics(

@@ -1,16 +1,21 @@
-"""``heave_estimator``: sliding-window heave estimate from the platform's motion sensor.
+"""``heave_estimator``: screening and the sliding-window heave estimate (the chain's EstimatorStage).
 
 Subscribes ``platform/heave`` (geometry_msgs/PointStamped, z = heave [m] positive up, or
 std_msgs/Float64 with ``input_type:=float64``, stamped on arrival with the node clock),
-sensor-data QoS; publishes riser_msgs/HeaveEstimate on ``heave/estimate`` (reliable) every
-``estimate_period_s`` of DATA time (sample stamps), computed in the callback of the sample
-that makes it due, so the latency is one fit (~ms).  When samples stop, a timer keeps
-publishing estimates for the data clock ``newest stamp + time since it arrived``: the window
-drains and the estimate turns invalid.  Numerics: ``riser_monitor.monitor.heave``.
+sensor-data QoS.  Publishes
+
+* every accepted (screened) sample on ``heave/screened`` (PointStamped, reliable): the samples
+  that drive the simulator, so a sample is screened once, here;
+* riser_msgs/HeaveEstimate on ``heave/estimate`` (reliable) every ``estimate_period_s`` of DATA
+  time (sample stamps), computed in the callback of the sample that makes it due, so the
+  latency is one fit (~ms).
+
+When samples stop, a timer keeps publishing estimates at the data clock (``DataClock``: newest
+stamp + time since it arrived): the window drains and the estimate turns invalid.
+Numerics: ``riser_monitor.monitor.heave``; stage: ``riser_monitor.monitor.chain.EstimatorStage``.
 """
 from __future__ import annotations
 
-import math
 import sys
 
 from geometry_msgs.msg import PointStamped
@@ -18,28 +23,32 @@ from rclpy.node import Node
 from std_msgs.msg import Float64
 
 from .. import conversions
-from ..monitor.chain import EstimatorStage
+from ..monitor.chain import DataClock, EstimatorStage
 from . import _common as c
 
 
 class HeaveEstimatorNode(Node):
     def __init__(self, **kwargs):
         super().__init__(kwargs.pop("node_name", "heave_estimator"), **kwargs)
-        self.config = c.declare_estimator(self)
-        self.period_s = c.declare(self, "estimate_period_s", 1.0,
-                                  "data time between estimates [s]", read_only=True,
-                                  float_range=(0.01, 3600.0))
+        config = c.declare_monitor_config(self, "heave_estimator")
+        self.monitor_config = config
+        self.config = config.estimator
+        self.period_s = config.estimate_period_s
         self.input_type = c.declare(self, "input_type", "pointstamped",
                                     "heave message type on platform/heave",
                                     read_only=True, choices=c.INPUT_TYPES)
-        self.frame_id = c.declare(self, "frame_id", "platform", "frame_id of the published estimates", read_only=True)
+        self.frame_id = c.declare(self, "frame_id", "platform",
+                                  "frame_id of the published estimates and screened samples",
+                                  read_only=True)
         depth = c.declare(self, "heave_qos_depth", 50, "history depth of the heave subscription",
                           read_only=True, int_range=(1, 10000))
         self.stage = EstimatorStage(self.config, self.period_s)
-        self._received_at = math.nan     # node-clock seconds when the newest accepted sample came
+        self.clock = DataClock()
         self.received = 0
         self.pub = self.create_publisher(conversions.HeaveEstimateMsg, c.ESTIMATE_TOPIC,
                                          c.reliable_qos())
+        self.screened_pub = self.create_publisher(PointStamped, c.SCREENED_TOPIC,
+                                                  c.reliable_qos(1000))
         if self.input_type == "pointstamped":
             self.create_subscription(PointStamped, c.HEAVE_TOPIC, self._on_point, c.sensor_qos(depth))
         else:
@@ -53,26 +62,26 @@ class HeaveEstimatorNode(Node):
         return self.get_clock().now().nanoseconds * 1e-9
 
     def _on_point(self, msg: PointStamped) -> None:
-        t, h = conversions.heave_from_point_stamped(msg)
-        self._push(t, h)
+        self._push(*conversions.heave_from_point_stamped(msg))
 
     def _on_float(self, msg: Float64) -> None:
         self._push(self._now_s(), float(msg.data))
 
     def _push(self, t_s: float, h_m: float) -> None:
         self.received += 1
-        if self.stage.push(t_s, h_m):
-            self._received_at = self._now_s()
+        accepted = self.stage.push(t_s, h_m)
+        for t, h in accepted:
+            self.screened_pub.publish(conversions.heave_to_point_stamped(t, h, self.frame_id))
+        if accepted:
+            self.clock.saw(accepted[-1][0], self._now_s())
         if self.stage.due():
             self._publish(self.stage.estimate())
 
     def _on_timer(self) -> None:
         """No fresh sample for more than a period: estimate at the extrapolated data clock."""
-        if not math.isfinite(self._received_at):
-            return
-        silent = self._now_s() - self._received_at
-        if silent > 1.5 * self.period_s:
-            self._publish(self.stage.estimate(self.stage.window.newest_stamp_s + silent))
+        now = self._now_s()
+        if self.clock.seen and self.clock.silent_s(now) > 1.5 * self.period_s:
+            self._publish(self.stage.estimate(self.clock.now_s(now)))
 
     def _publish(self, est) -> None:
         self.pub.publish(conversions.heave_estimate_to_msg(est, self.frame_id))

@@ -16,12 +16,18 @@ Status line (logged when level or regime changes, and every ``status_period_s``)
 """
 from __future__ import annotations
 
+import dataclasses
+import json
 import math
 import sys
 
 from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
 
 from .. import conversions
+from ..bag import config as bag_config
+from ..monitor.config import MonitorConfig, effective_configuration
 from ..physics.model.regime import AlarmLevel
 from . import _common as c
 from .alarm import AlarmNode
@@ -40,6 +46,8 @@ class MonitorNode(Node):
                                    "also run the synthetic heave publisher", read_only=True)
         self.record = c.declare(self, "record", False, "also run the MCAP recorder",
                                 read_only=True)
+        self.monitor_config = c.declare_monitor_config(self, "monitor")
+        self.simulate = self.monitor_config.simulate
         self.executor_kind = c.declare(self, "executor", "single", "executor of the process",
                                        read_only=True, choices=("single", "multi"))
         self.status_period_s = c.declare(self, "status_period_s", 10.0,
@@ -56,6 +64,17 @@ class MonitorNode(Node):
         self.create_subscription(conversions.RiserStateMsg, c.STATE_TOPIC, self._on_state,
                                  c.reliable_qos())
         self.create_timer(1.0, self._on_timer)
+        self.configuration: dict | None = None
+        self.config_pub = self.create_publisher(
+            String, bag_config.CONFIG_TOPIC,
+            QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.TRANSIENT_LOCAL))
+
+    def publish_configuration(self, nodes) -> dict:
+        """The suite's effective configuration on riser/config (latched; recorded in bags)."""
+        self.configuration = suite_configuration(nodes)
+        self.config_pub.publish(String(data=json.dumps(self.configuration, sort_keys=True)))
+        return self.configuration
 
     def _on_state(self, msg) -> None:
         self.state = msg
@@ -108,6 +127,25 @@ class MonitorNode(Node):
             log.info(line)
 
 
+#: the node class that owns each MonitorConfig field's "node" name
+_OWNER_CLASS = {"heave_estimator": "HeaveEstimatorNode", "stability": "StabilityNode",
+                "simulator": "SimulatorNode", "alarm": "AlarmNode", "monitor": "MonitorNode"}
+
+
+def suite_configuration(nodes) -> dict:
+    """The MonitorConfig the suite's nodes run with (each field from the node that owns it),
+    with the riser and the maps: what ``replay --offline`` needs to judge as live."""
+    by_kind = {type(n).__name__: n for n in nodes}
+    changes = {}
+    for f in dataclasses.fields(MonitorConfig):
+        node = by_kind.get(_OWNER_CLASS.get(f.metadata.get("node", ""), ""))
+        if node is not None:
+            changes[f.name] = getattr(node.monitor_config, f.name)
+    config = dataclasses.replace(MonitorConfig(), **changes)
+    stab = by_kind["StabilityNode"]
+    return effective_configuration(stab.params, config, maps=stab.stage.maps_used())
+
+
 def build_suite(*, synthetic: bool | None = None, record: bool | None = None,
                 overrides: dict | None = None, **node_kwargs) -> list:
     """All nodes of one riser. ``node_kwargs`` (context=, namespace=, ...) go to every node;
@@ -129,11 +167,13 @@ def build_suite(*, synthetic: bool | None = None, record: bool | None = None,
             nodes.append(SyntheticHeaveNode(**kw("synthetic_heave")))
         nodes.append(HeaveEstimatorNode(**kw("heave_estimator")))
         nodes.append(StabilityNode(**kw("stability")))
-        nodes.append(SimulatorNode(**kw("simulator")))
+        if monitor.simulate:
+            nodes.append(SimulatorNode(**kw("simulator")))
         nodes.append(AlarmNode(**kw("alarm")))
         if use_record:
             from .record import RecorderNode
             nodes.append(RecorderNode(**kw("record")))
+        monitor.publish_configuration(nodes)
     except Exception:
         for n in reversed(nodes):
             n.destroy_node()

@@ -43,12 +43,14 @@ from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from riser_monitor.bag import config as bag_config
+from riser_monitor.bag.config import CONFIG_TOPIC, CONFIG_TYPE
 from riser_monitor.bag.qos import profile_from_rclpy
 from riser_monitor.bag.schema import DefinitionSource, normalize_type_name
 from riser_monitor.bag.writer import BagWriter, WriterOptions
 
 DEFAULT_TOPICS = ["platform/heave", "heave/estimate", "riser/stability", "riser/state",
-                  "riser/alarm", "/diagnostics"]
+                  "riser/alarm", "/diagnostics", CONFIG_TOPIC]
 #: Types of the suite's own topics (relative names), so they need no graph lookup.
 SUITE_TYPES = {
     "platform/heave": "geometry_msgs/msg/PointStamped",
@@ -57,6 +59,7 @@ SUITE_TYPES = {
     "riser/state": "riser_msgs/msg/RiserState",
     "riser/alarm": "riser_msgs/msg/RegimeAlarm",
     "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
+    CONFIG_TOPIC: CONFIG_TYPE,
 }
 
 
@@ -129,6 +132,8 @@ class RecorderNode(Node):
             full = self.resolve_topic_name(t)
             self.wanted[full] = explicit.get(full) or SUITE_TYPES.get(t)
         self._lock = threading.Lock()
+        self._config_topic = self.resolve_topic_name(CONFIG_TOPIC)
+        self._config_record: dict | None = None   # the monitor's configuration, as metadata
         self._subs: dict[str, object] = {}
         self.writer: BagWriter | None = None
         self.failed_reason = ""
@@ -165,6 +170,8 @@ class RecorderNode(Node):
             self.writer = BagWriter(path, self.options, definitions=self.definitions)
             for topic, rec in list(self._subs.items()):
                 self.writer.add_topic(topic, rec["type"], offered_qos=rec["offers"])
+            if self._config_record is not None:
+                self.writer.add_metadata(bag_config.METADATA_NAME, self._config_record)
             if self.failed_reason:
                 self.get_logger().info(f"recording again, to {path}")
             self.failed_reason = ""
@@ -242,11 +249,28 @@ class RecorderNode(Node):
                 self.dropped += 1
                 return
             try:
+                if topic == self._config_topic:
+                    self._config_record = self._config_metadata(data)
+                    if self._config_record is not None:
+                        w.add_metadata(bag_config.METADATA_NAME, self._config_record)
                 w.write(topic, data, recv, sent, seq)
                 self.written += 1
             except OSError as exc:
                 self.dropped += 1
                 self._fail(w.current_file or self._bag_path(), exc)
+
+    def _config_metadata(self, data: bytes) -> dict | None:
+        """riser/config (std_msgs/String JSON) -> the bag's riser_monitor_config record."""
+        import json
+
+        from rclpy.serialization import deserialize_message
+        from std_msgs.msg import String
+        try:
+            return bag_config.to_metadata(json.loads(deserialize_message(data, String).data))
+        except (ValueError, TypeError) as exc:
+            self.get_logger().error(f"{self._config_topic}: not a configuration ({exc}); the "
+                                    "bag will carry no configuration record")
+            return None
 
     def _periodic(self) -> None:
         with self._lock:

@@ -215,6 +215,9 @@ def build_parser() -> argparse.ArgumentParser:
     o.add_argument("--output", metavar="OUT", help="write the pipeline outputs to this bag (.mcap or directory)")
     o.add_argument("--heave-topic", metavar="T", help="heave topic (default: .../platform/heave)")
     o.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    o.add_argument("--ignore-recorded-config", action="store_true",
+                   help="judge with the defaults (plus --param), not with the monitor "
+                   "configuration recorded in the bag")
     from riser_monitor.cli.common import add_common_arguments
     add_common_arguments(o)  # --param NAME=VALUE, --json
     return p
@@ -222,17 +225,20 @@ def build_parser() -> argparse.ArgumentParser:
 
 def run_offline(parser: argparse.ArgumentParser, args) -> int:
     from riser_monitor.bag.offline import analyze_bag
-    from riser_monitor.cli.common import emit, params_from_args
+    from riser_monitor.cli.common import emit, overrides_from_args
 
-    params = params_from_args(parser, args)
+    overrides = overrides_from_args(parser, args)
     warnings: list[str] = []
     try:
         summary = analyze_bag(args.bag, output=args.output, heave_topic=args.heave_topic,
-                              params=params, progress=not args.no_progress,
+                              riser_overrides=overrides,
+                              use_recorded_config=not args.ignore_recorded_config,
+                              progress=not args.no_progress,
                               on_warning=lambda w: (warnings.append(w),
                                                     print(f"replay: warning: {w}", file=sys.stderr)))
-    except BagError as exc:
+    except (BagError, ValueError) as exc:
         parser.exit(2, f"replay: error: {exc}\n")
+    print(f"replay: configuration {summary.configuration_source}", file=sys.stderr)
     result = summary.as_dict()
     result["warnings"] = warnings
     emit(result, args.json, summary.text())

@@ -1,34 +1,32 @@
 """``simulator``: the nonlinear finite-difference riser (paper eq. 4) driven by the MEASURED heave.
 
-Subscribes ``platform/heave`` (screened by the same rules as the estimator: NaN, spikes,
-duplicate/out-of-order stamps never reach the model), buffers the accepted samples and, at
-``state_rate_hz``, advances ``physics.fdm.RiserSimulator`` to the newest sample time (heave
-linearly interpolated between samples; gaps longer than ``max_bridge_s`` hold the model still).
-Publishes riser_msgs/RiserState on ``riser/state`` (profiles at ``stations`` depths, maxima
-over all nodes, validity flag) and, with ``markers:=true``, a visualization_msgs/MarkerArray
-of the riser shape coloured by stress on ``riser/markers``.
+Subscribes ``heave/screened`` (the estimator's accepted samples: NaN, spikes, duplicate and
+out-of-order stamps never reach the model, and no sample is screened twice), buffers them and,
+every ``state_period_s`` of data time, advances ``physics.nonlinear.fdm.RiserSimulator`` to the
+newest sample (heave linearly interpolated between samples; gaps longer than ``max_bridge_s``
+hold the model still).  Publishes riser_msgs/RiserState on ``riser/state`` (profiles at
+``stations`` depths, maxima over all nodes, validity flag) and, with ``markers:=true``, a
+visualization_msgs/MarkerArray of the riser shape coloured by stress on ``riser/markers``.
 
-Look-ahead (``lookahead``): the dynamic equilibrium predicted if the current sea state
-persists, from the equilibrium map at the estimated (Omega, a) (``map``), or from a
-faster-than-real-time forward run of a copy of the model under the fitted harmonic heave
-(``forward``: ``lookahead_horizon_s`` every ``lookahead_period_s``, prediction = peaks of the
-second half), ``auto`` (map when present, else forward) or ``none``.  The node keeps its own
-sliding-window estimate of the heave for the mean and the forward run (same code as the
-estimator node, so the same numbers).
+Also subscribes ``heave/estimate`` (the mean subtracted from the heave, the harmonic fit of the
+forward run) and ``riser/stability`` (the equilibrium map's look-ahead at the one heave point).
+Look-ahead (``lookahead``): ``map`` (from the stability result), ``forward`` (a
+faster-than-real-time run of a copy of the model under the fitted harmonic heave,
+``lookahead_horizon_s`` every ``lookahead_period_s``, prediction = peaks of the second half),
+``auto`` (map when the stability results carry one, else forward) or ``none``.
+Stage: ``riser_monitor.monitor.chain.SimulatorStage``.
 """
 from __future__ import annotations
 
-import math
 import sys
+import time
 
 from geometry_msgs.msg import PointStamped
 from rclpy.node import Node
-from std_msgs.msg import Float64
 from visualization_msgs.msg import MarkerArray
 
 from .. import conversions
-from ..monitor.chain import (EstimatorStage, MonitorConfig, SimulatorStage, heave_point,
-                        load_equilibrium)
+from ..monitor.chain import SimulatorStage
 from . import _common as c
 
 
@@ -36,86 +34,37 @@ class SimulatorNode(Node):
     def __init__(self, **kwargs):
         super().__init__(kwargs.pop("node_name", "simulator"), **kwargs)
         self.params = c.declare_riser(self)
-        est_cfg = c.declare_estimator(self)
-        d = MonitorConfig()
-        kw = dict(
-            estimator=est_cfg,
-            segments=c.declare(self, "segments", d.segments,
-                               "finite-difference segments S (paper section 4.1)", read_only=True,
-                               int_range=(8, 4000)),
-            stations=c.declare(self, "stations", d.stations, "depth stations published",
-                               read_only=True, int_range=(4, 4001)),
-            initial_amplitude=c.declare(self, "initial_amplitude", d.initial_amplitude,
-                                        "eta_hat of eq. (20): seed deflection / L [-]",
-                                        read_only=True),
-            subtract_mean=c.declare(self, "subtract_mean", d.subtract_mean,
-                                    "drive the model with heave minus its estimated mean",
-                                    read_only=True),
-            max_bridge_s=c.declare(self, "max_bridge_s", d.max_bridge_s,
-                                   "sample gaps longer than this hold the model still [s]",
-                                   read_only=True),
-            lookahead=c.declare(self, "lookahead", d.lookahead, "look-ahead source",
-                                read_only=True, choices=("auto", "map", "forward", "none")),
-            lookahead_horizon_s=c.declare(self, "lookahead_horizon_s", d.lookahead_horizon_s,
-                                          "forward-run length [s]", read_only=True),
-            lookahead_period_s=c.declare(self, "lookahead_period_s", d.lookahead_period_s,
-                                         "data time between forward runs [s]", read_only=True),
-            heave_point=c.declare(self, "heave_point", d.heave_point,
-                                  "(a, Omega) for the map look-ahead", read_only=True,
-                                  choices=("auto", "harmonic", "spectral")),
-            min_harmonic_fraction=c.declare(self, "min_harmonic_fraction", d.min_harmonic_fraction,
-                                            "auto: harmonic when its variance share >= this [-]",
-                                            read_only=True),
-        )
-        self.config = MonitorConfig(**kw)
-        rate = c.declare(self, "state_rate_hz", 2.0, "RiserState publication rate [Hz]",
-                         read_only=True, float_range=(0.01, 1000.0))
-        eq_path = c.declare(self, "equilibrium_map_path", "", "equilibrium map for the look-ahead",
-                            read_only=True)
-        self.markers = c.declare(self, "markers", True, "publish riser/markers for RViz/Foxglove", read_only=True)
+        self.config = c.declare_monitor_config(self, "simulator")
+        self.monitor_config = self.config
+        self.markers = c.declare(self, "markers", True, "publish riser/markers for RViz/Foxglove",
+                                 read_only=True)
         self.marker_scale = c.declare(self, "marker_deflection_scale", 20.0,
-                                      "exaggeration of the deflection in the markers [-]", read_only=True)
-        self.frame_id = c.declare(self, "frame_id", "riser", "frame_id of states and markers", read_only=True)
-        input_type = c.declare(self, "input_type", "pointstamped", "heave message type",
-                               read_only=True, choices=c.INPUT_TYPES)
-        eq_grid = None
-        if self.config.lookahead in ("auto", "map"):
-            eq_grid, note = load_equilibrium(self.params, eq_path)
-            if eq_grid is None:
-                self.get_logger().info(f"no equilibrium map for the look-ahead ({note})")
-        self.sim = SimulatorStage(self.params, self.config, eq_grid)
-        self.estimator = EstimatorStage(est_cfg, 1.0)
+                                      "exaggeration of the deflection in the markers [-]",
+                                      read_only=True)
+        self.frame_id = c.declare(self, "frame_id", "riser", "frame_id of states and markers",
+                                  read_only=True)
+        self.sim = SimulatorStage(self.params, self.config)
+        self._estimate = None
         self.pub = self.create_publisher(conversions.RiserStateMsg, c.STATE_TOPIC, c.reliable_qos())
         self.marker_pub = self.create_publisher(MarkerArray, c.MARKER_TOPIC, c.reliable_qos(1))
-        if input_type == "pointstamped":
-            self.create_subscription(PointStamped, c.HEAVE_TOPIC, self._on_point, c.sensor_qos())
-        else:
-            self.create_subscription(Float64, c.HEAVE_TOPIC, self._on_float, c.sensor_qos())
-        self.create_timer(1.0 / rate, self._on_timer)
+        q = c.reliable_qos()
+        self.create_subscription(PointStamped, c.SCREENED_TOPIC, self._on_sample,
+                                 c.reliable_qos(1000))
+        self.create_subscription(conversions.HeaveEstimateMsg, c.ESTIMATE_TOPIC,
+                                 self._on_estimate, q)
+        self.create_subscription(conversions.StabilityAssessmentMsg, c.STABILITY_TOPIC,
+                                 self._on_stability, q)
         self.advance_cpu_s = 0.0          # wall time spent in the model (bench: real-time margin)
         self.advanced_s = 0.0             # simulated seconds
         self.get_logger().info(
             f"simulator: S = {self.config.segments}, dt = {self.sim.sim.dt_s * 1e3:.2f} ms, "
-            f"states at {rate:g} Hz, look-ahead {self.sim.lookahead_mode}")
+            f"a state every {self.config.state_period_s:g} s of data time, look-ahead "
+            f"{self.config.lookahead}")
 
-    def _on_point(self, msg: PointStamped) -> None:
-        self._push(*conversions.heave_from_point_stamped(msg))
-
-    def _on_float(self, msg: Float64) -> None:
-        self._push(self.get_clock().now().nanoseconds * 1e-9, float(msg.data))
-
-    def _push(self, t_s: float, h_m: float) -> None:
-        accepted = self.estimator.push(t_s, h_m)
-        if accepted:
-            self.sim.add_samples(accepted)
-        if self.estimator.due():
-            est = self.estimator.estimate()
-            a, om = heave_point(est, self.config.heave_point, self.config.min_harmonic_fraction) \
-                if est.valid else (math.nan, math.nan)
-            self.sim.set_estimate(est, a, om)
-
-    def _on_timer(self) -> None:
-        import time
+    def _on_sample(self, msg: PointStamped) -> None:
+        self.sim.add_samples([conversions.heave_from_point_stamped(msg)])
+        if not self.sim.due():
+            return
         before = self.sim.sim.time_s
         t = time.perf_counter()
         state = self.sim.advance()
@@ -128,6 +77,14 @@ class SimulatorNode(Node):
             self.marker_pub.publish(conversions.state_to_markers(
                 state, self.params.yield_stress_pa, self.frame_id,
                 deflection_scale=self.marker_scale))
+
+    def _on_estimate(self, msg) -> None:
+        self._estimate = conversions.msg_to_heave_estimate(msg)
+        self.sim.observe(self._estimate, None)
+
+    def _on_stability(self, msg) -> None:
+        if self._estimate is not None:
+            self.sim.observe(self._estimate, conversions.msg_to_stability(msg))
 
 
 def main(args=None) -> int:

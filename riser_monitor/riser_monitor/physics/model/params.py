@@ -19,6 +19,8 @@ import json
 import math
 from dataclasses import dataclass
 
+from ...settings import setting, validate_fields
+
 TENSION_MODELS = ("inextensible", "extensible")
 
 
@@ -30,58 +32,55 @@ class RiserParams:
     ``k = L W_a / a_c`` (eq. 17).
     """
 
-    youngs_modulus_pa: float = 2.1e11          # E [Pa]
-    length_m: float = 2000.0                   # L [m]
-    outer_diameter_m: float = 0.25             # D_o [m]
-    inner_diameter_m: float = 0.22             # D_i [m]
-    mass_per_length_kg_m: float = 136.7        # M [kg/m], pipe + internal fluid + added mass
-    submerged_weight_n_m: float = 735.3        # W_a [N/m]
-    pretension_factor: float = 1.3             # f [-], top tension = f W_a L
-    water_density_kg_m3: float = 1025.0        # rho_f [kg/m^3]
-    water_viscosity_pa_s: float = 1.0e-3       # mu [kg/(m s)]
-    a1: float = 13.5e3                         # A1 [-], linear (viscous) drag constant
-    a2: float = 0.24                           # A2 [-], quadratic drag constant
-    critical_amplitude_m: float = 10.0         # a_c [m], compensator design heave (eq. 17)
-    compensator_stiffness_n_m: float | None = None  # k [N/m]; None -> L W_a / a_c (eq. 17)
-    yield_stress_pa: float = 3.8e8             # sigma_y [Pa], steel yield stress (section 5)
-    steel_density_kg_m3: float = 7850.0        # rho_s [kg/m^3], only for axial dynamics
-    internal_fluid_density_kg_m3: float = 1025.0  # rho_i [kg/m^3], only for axial dynamics
-    tension_model: str = "inextensible"        # "inextensible" (paper eq. 2) or "extensible"
+    youngs_modulus_pa: float = setting(2.1e11, unit="Pa", description="E, Young's modulus",
+                                       minimum=0.0, exclusive_minimum=True)
+    length_m: float = setting(2000.0, unit="m", description="L, riser length = water depth",
+                              minimum=0.0, exclusive_minimum=True)
+    outer_diameter_m: float = setting(0.25, unit="m", description="D_o, outer diameter",
+                                      minimum=0.0, exclusive_minimum=True)
+    inner_diameter_m: float = setting(0.22, unit="m", description="D_i, inner diameter (< D_o)",
+                                      minimum=0.0, exclusive_minimum=True)
+    mass_per_length_kg_m: float = setting(
+        136.7, unit="kg/m", description="M, mass per length incl. internal fluid and added mass",
+        minimum=0.0, exclusive_minimum=True)
+    submerged_weight_n_m: float = setting(735.3, unit="N/m",
+                                          description="W_a, submerged weight per length",
+                                          minimum=0.0, exclusive_minimum=True)
+    pretension_factor: float = setting(1.3, unit="-", description="f, top tension = f W_a L",
+                                       minimum=1.0, exclusive_minimum=True)
+    water_density_kg_m3: float = setting(1025.0, unit="kg/m^3",
+                                         description="rho_f, sea water density",
+                                         minimum=0.0, exclusive_minimum=True)
+    water_viscosity_pa_s: float = setting(1.0e-3, unit="Pa s",
+                                          description="mu, dynamic viscosity of water",
+                                          minimum=0.0)
+    a1: float = setting(13.5e3, unit="-", description="A1, linear (viscous) drag constant",
+                        minimum=0.0)
+    a2: float = setting(0.24, unit="-", description="A2, quadratic drag constant", minimum=0.0)
+    critical_amplitude_m: float = setting(10.0, unit="m",
+                                          description="a_c, compensator design heave of eq. (17)",
+                                          minimum=0.0, exclusive_minimum=True)
+    compensator_stiffness_n_m: float | None = setting(
+        None, unit="N/m", optional=True, minimum=0.0, exclusive_minimum=True,
+        description="k, heave compensator stiffness; None (ROS: <= 0) -> L W_a / a_c (eq. 17)")
+    yield_stress_pa: float = setting(3.8e8, unit="Pa",
+                                     description="sigma_y, steel yield stress (section 5)",
+                                     minimum=0.0, exclusive_minimum=True)
+    steel_density_kg_m3: float = setting(7850.0, unit="kg/m^3",
+                                         description="rho_s, steel density (axial dynamics only)",
+                                         minimum=0.0, exclusive_minimum=True)
+    internal_fluid_density_kg_m3: float = setting(
+        1025.0, unit="kg/m^3", description="rho_i, internal fluid density (axial dynamics only)",
+        minimum=0.0)
+    tension_model: str = setting("inextensible", unit="", choices=TENSION_MODELS,
+                                 description="inextensible (paper eq. 2) or extensible (issue 7)")
 
     def __post_init__(self) -> None:
-        positive = (
-            "youngs_modulus_pa", "length_m", "outer_diameter_m", "inner_diameter_m",
-            "mass_per_length_kg_m", "submerged_weight_n_m", "water_density_kg_m3",
-            "critical_amplitude_m", "yield_stress_pa", "steel_density_kg_m3",
-        )
-        non_negative = ("water_viscosity_pa_s", "a1", "a2", "internal_fluid_density_kg_m3")
-        for name in positive + non_negative + ("pretension_factor",):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise ValueError(f"{name} must be a real number, got {value!r}")
-            if not math.isfinite(value):
-                raise ValueError(f"{name} must be finite, got {value!r}")
-        for name in positive:
-            if getattr(self, name) <= 0.0:
-                raise ValueError(f"{name} must be > 0, got {getattr(self, name)!r}")
-        for name in non_negative:
-            if getattr(self, name) < 0.0:
-                raise ValueError(f"{name} must be >= 0, got {getattr(self, name)!r}")
+        validate_fields(self)
         if self.inner_diameter_m >= self.outer_diameter_m:
             raise ValueError(
                 f"inner_diameter_m ({self.inner_diameter_m}) must be smaller than "
                 f"outer_diameter_m ({self.outer_diameter_m})")
-        if self.pretension_factor <= 1.0:
-            raise ValueError(
-                f"pretension_factor must be > 1 (top tension above the submerged weight), "
-                f"got {self.pretension_factor!r}")
-        k = self.compensator_stiffness_n_m
-        if k is not None:
-            if isinstance(k, bool) or not isinstance(k, (int, float)) or not math.isfinite(k) or k <= 0:
-                raise ValueError(f"compensator_stiffness_n_m must be a finite number > 0, got {k!r}")
-        if self.tension_model not in TENSION_MODELS:
-            raise ValueError(
-                f"tension_model must be one of {TENSION_MODELS}, got {self.tension_model!r}")
 
     # ---- derived quantities -------------------------------------------------
     @property
