@@ -13,6 +13,10 @@ ros           a :class:`rosutil.RosHarness`: private rclpy Context, a SingleThre
 ros_context   the harness's rclpy Context.
 ros_executor  the harness's executor.
 ros_domain_id the private ROS_DOMAIN_ID of this test run.
+fp_raise      floating-point overflow, division by zero and invalid operations raise
+              (``np.errstate(over/divide/invalid='raise')``; underflow to zero is harmless):
+              applied automatically to the physics tests (PHYSICS_TESTS), where a silent inf or
+              NaN would hide a bug; code that means a NaN says so with its own np.errstate.
 """
 from __future__ import annotations
 
@@ -31,6 +35,25 @@ _DOMAIN_ID = rosutil.configure_ros_environment()
 def pytest_report_header(config):
     return (f"ROS test environment: ROS_DOMAIN_ID={_DOMAIN_ID}, "
             f"ROS_AUTOMATIC_DISCOVERY_RANGE={os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE']}")
+
+
+#: test modules of the physics core (riser_monitor.physics): run under fp_raise
+PHYSICS_TESTS = {"test_params", "test_modes", "test_buckling", "test_floquet", "test_fdm",
+                 "test_equilibrium", "test_extensible", "test_regimes"}
+
+
+@pytest.fixture
+def fp_raise():
+    import numpy as np
+    with np.errstate(over="raise", divide="raise", invalid="raise"):
+        yield
+
+
+@pytest.fixture(autouse=True)
+def _physics_fp_raise(request):
+    if request.module.__name__.rsplit(".", 1)[-1] in PHYSICS_TESTS:
+        request.getfixturevalue("fp_raise")
+    yield
 
 
 @pytest.fixture

@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from riser_monitor.physics.nonlinear import fdm
 from riser_monitor.physics.nonlinear.fdm import (RiserSimulator, Discretization, reference_acceleration,
                                        reference_rhs)
 from riser_monitor.physics.model.params import RiserParams

@@ -216,7 +216,6 @@ def test_unwritable_output_is_reported_the_node_keeps_running_and_recording_resu
 
 def test_disk_full_while_recording_keeps_the_process_alive_and_what_was_flushed(ros, tmp_path):
     """A file-size limit (RLIMIT_FSIZE, EFBIG) stands in for a disk that fills up mid-recording."""
-    import resource
 
     from rclpy.qos import qos_profile_sensor_data
 
@@ -256,7 +255,6 @@ def test_disk_full_while_recording_keeps_the_process_alive_and_what_was_flushed(
 
 def test_replay_keeps_recorded_timing_scaled_by_rate_and_publishes_clock(ros, tmp_path):
     from rclpy.parameter import Parameter
-    from rclpy.qos import qos_profile_sensor_data
     from rclpy.serialization import serialize_message
     from rosgraph_msgs.msg import Clock
 
@@ -318,7 +316,6 @@ def test_replay_and_offline_refuse_bad_bags_with_a_clear_message(ros, tmp_path, 
 
 def test_truncated_bag_replays_up_to_the_cut_with_a_warning(ros, tmp_path):
     from rclpy.parameter import Parameter
-    from rclpy.qos import qos_profile_sensor_data
     from rclpy.serialization import serialize_message
 
     from riser_monitor.bag.writer import WriterOptions
@@ -373,8 +370,8 @@ def test_replaying_a_sample_bag_drives_the_live_nodes_to_its_verdict(ros, name):
     entry = _MANIFEST[name]
     bag = BAGS / entry["file"]
     sim = [Parameter("use_sim_time", value=True)]
-    nodes = [ros.adopt(cls(context=ros.context, parameter_overrides=list(sim)))
-             for cls in (HeaveEstimatorNode, StabilityNode, SimulatorNode, AlarmNode)]
+    for cls in (HeaveEstimatorNode, StabilityNode, SimulatorNode, AlarmNode):
+        ros.adopt(cls(context=ros.context, parameter_overrides=list(sim)))
     probe = ros.create_node("alarm_probe")
     alarms = ros.collect(probe, RegimeAlarm, "riser/alarm")
     rp = ros.adopt(ReplayNode(context=ros.context, parameter_overrides=[

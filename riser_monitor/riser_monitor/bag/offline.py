@@ -227,7 +227,9 @@ class OfflineSummary:
         return self.duration_s / self.wall_s if self.wall_s > 0 else math.inf
 
     def as_dict(self) -> dict:
-        rel = (lambda t: t - self.data_start_s if math.isfinite(t) else math.nan)
+        def rel(t):
+            return t - self.data_start_s if math.isfinite(t) else math.nan
+
         return {
             "bag": self.bag, "heave_topic": self.heave_topic, "samples": self.samples,
             "duration_s": self.duration_s, "wall_s": self.wall_s,

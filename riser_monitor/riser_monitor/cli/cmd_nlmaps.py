@@ -96,6 +96,7 @@ def plot_maps(maps: dict, img_dir: Path) -> list[str]:
     import matplotlib.pyplot as plt
     from matplotlib.colors import BoundaryNorm, ListedColormap
 
+    from riser_monitor.maps.plotting import save_figure
     from riser_monitor.physics.model.regime import Regime
 
     img_dir.mkdir(parents=True, exist_ok=True)
@@ -135,11 +136,7 @@ def plot_maps(maps: dict, img_dir: Path) -> list[str]:
     ax.set_title(f"regimes (A1 = {ref.params.a1:g}, S = {ref.metadata.get('segments')}), cf. Fig. 5")
     ax.set_xlabel("Omega [rad/s]")
     ax.set_ylabel("a [m]")
-    fig.tight_layout()
-    p = img_dir / "nonlinear_fig5_regimes.png"
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
-    out.append(str(p))
+    out.append(str(save_figure(plt, fig, img_dir / "nonlinear_fig5_regimes.png")))
 
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
     s = ref.variables["max_bending_stress_pa"] / 1e6
@@ -151,11 +148,7 @@ def plot_maps(maps: dict, img_dir: Path) -> list[str]:
     ax.set_title(f"max bending stress (A1 = {ref.params.a1:g}, S = {ref.metadata.get('segments')}), cf. Fig. 12")
     ax.set_xlabel("Omega [rad/s]")
     ax.set_ylabel("a [m]")
-    fig.tight_layout()
-    p = img_dir / "nonlinear_fig12_max_stress.png"
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
-    out.append(str(p))
+    out.append(str(save_figure(plt, fig, img_dir / "nonlinear_fig12_max_stress.png")))
     return out
 
 

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from ..physics.nonlinear.equilibrium import DEFAULT_MAX_DURATION_S, dynamic_equilibrium
-from .store import GridMap, MapMismatchError
+from .store import GridMap, MapMismatchError, load_for_riser
 from .catalogue import find_maps, shipped_listing
 from ..physics.model.params import RiserParams
 
@@ -133,12 +133,10 @@ def load_equilibrium_map(params: RiserParams, path: str | os.PathLike | None = N
     Raises MapMismatchError if the map at ``path`` (or every shipped map) was made for
     another riser, listing what is shipped; FileNotFoundError if there is none at all.
     """
-    if path is not None:
-        return GridMap.load(path, expected=params)
     maps_dir = Path(maps_dir) if maps_dir is not None else MAP_DIR
-    found = find_equilibrium_map_path(params, maps_dir)
-    if found is not None:
-        return GridMap.load(found, expected=params)
+    grid = load_for_riser(params, path, maps_dir, find_equilibrium_map_path)
+    if grid is not None:
+        return grid
     if not any(e.kind == "equilibrium" for e in _index(maps_dir)):
         raise FileNotFoundError(f"no equilibrium maps shipped in {maps_dir}")
     raise MapMismatchError(

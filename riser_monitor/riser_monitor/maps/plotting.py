@@ -57,12 +57,7 @@ def plot_floquet_panels(maps: list[GridMap], titles: list[str], out_png, suptitl
     if suptitle:
         fig.suptitle(suptitle + "   (dark: unstable, |mu| > 1; blue: Omega = 2 omega_n, mode n)",
                      fontsize=10)
-    fig.tight_layout()
-    out_png = Path(out_png)
-    out_png.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out_png, dpi=110)
-    plt.close(fig)
-    return out_png
+    return save_figure(plt, fig, out_png)
 
 
 def plot_buckling_map(bmap: BucklingMap, out_png, k_reference_n_m: float | None = None) -> Path:
@@ -87,6 +82,11 @@ def plot_buckling_map(bmap: BucklingMap, out_png, k_reference_n_m: float | None 
     ax.set_xlabel(xlabel)
     ax.set_ylabel("pretension factor f")
     ax.set_title("static critical set-down a_crit (eq. 18), contours in m", fontsize=10)
+    return save_figure(plt, fig, out_png)
+
+
+def save_figure(plt, fig, out_png) -> Path:
+    """Lay out, write ``out_png`` (its folder made), close; the path written."""
     fig.tight_layout()
     out_png = Path(out_png)
     out_png.parent.mkdir(parents=True, exist_ok=True)

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from ..physics.linear.buckling import BucklingMap, critical_set_down_m, static_buckling_map
-from .store import GridMap, MapMismatchError
+from .store import GridMap, MapMismatchError, load_for_riser
 from .catalogue import find_maps, shipped_listing
 from ..physics.model.params import RiserParams
 
@@ -102,12 +102,10 @@ def load_floquet_map(params: RiserParams, path=None, maps_dir: Path | None = Non
     listing the shipped Floquet maps and the differences from the default map (Table 1,
     A1 = 13.5e3, k = L W_a / a_c, inextensible).
     """
-    if path is not None:
-        return GridMap.load(path, expected=params)
     maps_dir = Path(maps_dir) if maps_dir is not None else MAPS_DIR
-    found = find_floquet_map_path(params, maps_dir)
-    if found is not None:
-        return GridMap.load(found, expected=params)
+    grid = load_for_riser(params, path, maps_dir, find_floquet_map_path)
+    if grid is not None:
+        return grid
     detail = ""
     try:
         GridMap.load(maps_dir / f"{DEFAULT_MAP}.nc", expected=params)

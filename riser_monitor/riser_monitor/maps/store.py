@@ -9,7 +9,6 @@ opens it.  A map made for one riser is never silently used for another:
 """
 from __future__ import annotations
 
-import dataclasses
 import datetime as _dt
 import os
 from dataclasses import dataclass, field
@@ -128,13 +127,7 @@ class GridMap:
             attrs = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in nc._attributes.items()}
             if "kind" not in attrs or "fingerprint" not in attrs:
                 raise ValueError(f"{path} is a netCDF file but not a riser_monitor map")
-            names = {f.name: f for f in dataclasses.fields(RiserParams)}
-            raw = {}
-            for key, value in attrs.items():
-                if key.startswith("param_") and key[6:] in names:
-                    name = key[6:]
-                    raw[name] = str(value) if name == "tension_model" else float(np.asarray(value).ravel()[0])
-            params = RiserParams(**raw)
+            params = RiserParams.from_attributes(attrs)
             metadata = {}
             for key, value in attrs.items():
                 if key.startswith("meta_"):
@@ -200,3 +193,12 @@ class GridMap:
                                      + (1 - tx) * ty * c[0, 1] + tx * ty * c[1, 1])
         return MapLookup(values=values, outside_map=outside, omega_rad_s=float(omega_rad_s),
                          amplitude_m=float(amplitude_m))
+
+
+def load_for_riser(params: RiserParams, path, maps_dir, find) -> "GridMap | None":
+    """The map at ``path`` (refusing one made for another riser), else the shipped map in
+    ``maps_dir`` that ``find(params, maps_dir)`` answers; None when none is for this riser."""
+    if path is not None:
+        return GridMap.load(path, expected=params)
+    found = find(params, maps_dir)
+    return GridMap.load(found, expected=params) if found is not None else None

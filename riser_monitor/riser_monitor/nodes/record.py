@@ -37,8 +37,6 @@ import time
 from datetime import datetime, timezone
 from pathlib import Path
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -313,18 +311,8 @@ class RecorderNode(Node):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)  # default signal handlers: SIGINT and SIGTERM shut the context down
-    node = None
-    try:
-        node = RecorderNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    from ._common import run_nodes   # init (SIGINT/SIGTERM shut down), spin, clean shut-down
+    return run_nodes(lambda: [RecorderNode()], args, refusal="record refused to start")
 
 
 if __name__ == "__main__":

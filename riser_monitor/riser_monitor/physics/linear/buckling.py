@@ -263,17 +263,11 @@ class BucklingMap:
     def load(cls, path) -> "BucklingMap":
         from scipy.io import netcdf_file
 
-        names = {f.name for f in __import__("dataclasses").fields(RiserParams)}
         with netcdf_file(path, "r", mmap=False) as nc:
             attrs = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in nc._attributes.items()}
             if attrs.get("kind") != "buckling":
                 raise ValueError(f"{path} is not a riser_monitor buckling map")
-            raw = {}
-            for key, value in attrs.items():
-                if key.startswith("param_") and key[6:] in names:
-                    name = key[6:]
-                    raw[name] = str(value) if name == "tension_model" else float(np.asarray(value).ravel()[0])
-            base = RiserParams(**raw)
+            base = RiserParams.from_attributes(attrs)
             out = cls(pretension_factor=np.array(nc.variables["pretension_factor"][:]),
                       compensator_stiffness_n_m=np.array(nc.variables["compensator_stiffness"][:]),
                       critical_set_down_m=np.array(nc.variables["critical_set_down"][:, :]),

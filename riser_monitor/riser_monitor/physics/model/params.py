@@ -185,6 +185,18 @@ class RiserParams:
                  for key, v in sorted(d.items())}
         return hashlib.sha256(json.dumps(canon, sort_keys=True).encode()).hexdigest()[:16]
 
+    @classmethod
+    def from_attributes(cls, attrs: dict) -> "RiserParams":
+        """The riser stored in a map file's ``param_<field>`` attributes (netCDF)."""
+        import numpy as np
+        names = {f.name for f in dataclasses.fields(cls)}
+        raw = {}
+        for key, value in attrs.items():
+            if key.startswith("param_") and key[6:] in names:
+                name = key[6:]
+                raw[name] = str(value) if name == "tension_model" else float(np.asarray(value).ravel()[0])
+        return cls(**raw)
+
     def replace(self, **changes) -> "RiserParams":
         """A copy with some fields changed (validated again)."""
         return dataclasses.replace(self, **changes)

@@ -27,6 +27,7 @@ from typing import Callable
 import numpy as np
 
 from .params import RiserParams
+from .registry import registrar
 
 
 @dataclass(frozen=True)
@@ -89,13 +90,8 @@ _REGISTRY: dict[str, Callable[[RiserParams], TensionModel]] = {
 }
 
 
-def register_tension_model(name: str):
-    """Class decorator adding a tension model to the registry under ``name``."""
-    def deco(cls):
-        cls.name = name
-        _REGISTRY[name] = cls
-        return cls
-    return deco
+#: ``@register_tension_model("name")``: class decorator adding a tension model to the registry
+register_tension_model = registrar(_REGISTRY)
 
 
 def tension_model_for(params: RiserParams) -> TensionModel:

@@ -56,6 +56,7 @@ import numpy as np
 from scipy.linalg import expm
 
 from ..model.params import RiserParams
+from ..model.registry import registrar
 from ..model.tension import tension_model_for
 
 try:  # numba is optional: the numpy scheme gives the same numbers, slower
@@ -72,13 +73,8 @@ DEFAULT_INITIAL_AMPLITUDE = 0.01
 SCHEMES: dict[str, type] = {}
 
 
-def add_scheme(name: str):
-    """Register a time-stepping kernel class under ``name`` (dedalus-style registry)."""
-    def deco(cls):
-        cls.name = name
-        SCHEMES[name] = cls
-        return cls
-    return deco
+#: ``@add_scheme("name")``: register a time-stepping kernel class (dedalus-style registry)
+add_scheme = registrar(SCHEMES)
 
 
 # ---------------------------------------------------------------------------------------
