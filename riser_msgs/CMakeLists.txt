@@ -10,6 +10,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/StabilityAssessment.msg"
   "msg/RiserState.msg"
   "msg/RegimeAlarm.msg"
+  "msg/Fatigue.msg"
+  "msg/HeaveSample.msg"
   DEPENDENCIES std_msgs
 )
 

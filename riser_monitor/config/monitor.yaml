@@ -40,6 +40,13 @@
     estimator.max_abs_heave_m: 50.0          # [m] impossible heave
     estimator.spike_threshold: 6.0           # [-] robust z-score of a spike suspect
     estimator.max_spike_samples: 3           # [-]
+    estimator.max_heave_rate_m_s: 15.0       # [m/s] fastest physical heave (issue 17)
+    estimator.max_heave_accel_m_s2: 30.0     # [m/s^2]
+    estimator.heave_noise_m: 0.25            # [m] noise allowed on top of those bounds
+    estimator.hampel_window: 32              # [-] local spike scale (accepted samples)
+    estimator.hampel_threshold: 6.0          # [-]
+    estimator.max_stamp_jump_s: 5.0          # [s] stamps further ahead are held until confirmed
+    estimator.clock_jump_samples: 5          # [-] consistent samples confirm a clock jump
     estimator.gap_min_s: 1.5                 # [s]
     estimator.min_coverage: 0.3              # [-]
     estimator.full_coverage: 0.9             # [-]
@@ -75,10 +82,24 @@
     initial_amplitude: 1.0e-5                # seed 0.02 m (eq. 20 with a small eta_hat)
     subtract_mean: true
     max_bridge_s: 30.0                       # [s] longer gaps hold the model still
+    resume_ramp_s: 10.0                      # [s] after a hold the drive ramps back to the heave
     lookahead: auto                          # map if the stability results carry one, else forward run
     lookahead_horizon_s: 600.0
     lookahead_period_s: 60.0
     markers: true
+    # fatigue (issue 15, monitor/fatigue.py): rainflow + DNV-RP-C203 Miner damage, kept across
+    # restarts in an SQLite store; "" = $XDG_STATE_HOME/riser_monitor (~/.local/state/riser_monitor)
+    fatigue.store_path: ""
+    fatigue.sn_curve: D-cp                   # <class>[-cp|-fc], DNV-RP-C203 Tables 2-1, 2-2, 2-4
+    fatigue.scf: 1.0
+    fatigue.design_fatigue_factor: 10.0
+    fatigue.commit_interval_s: 60.0          # a SIGKILL loses at most this much counting
+    fatigue.enabled: true
+    fatigue.thickness_m: 0.0                 # [m] 0 = the riser's wall
+    fatigue.mean_stress: "none"              # none | dnv_base_material
+    fatigue.sample_period_s: 0.1             # [s]
+    fatigue.count_period_s: 60.0             # [s]
+    fatigue.rate_window_s: 600.0             # [s]
     # alarm
     alarm.warn_utilization: 0.25             # [-] sigma / sigma_y
     alarm.alarm_utilization: 0.5             # [-]
@@ -92,4 +113,6 @@
     alarm.rise_hold_s: 0.0                   # [s]
     alarm.fall_updates: 5
     alarm.fall_hold_s: 30.0                  # [s]
+    alarm.stale_exit_updates: 3              # [-] judged updates on fresh heave to leave STALE
+    alarm.warn_fatigue_rate_per_year: 1.0    # [1/year] fatigue damage rate -> WARN
     diagnostics_period_s: 1.0

@@ -13,7 +13,9 @@ import numpy as np
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point
+from riser_msgs.msg import Fatigue as FatigueMsg
 from riser_msgs.msg import HeaveEstimate as HeaveEstimateMsg
+from riser_msgs.msg import HeaveSample as HeaveSampleMsg
 from riser_msgs.msg import RegimeAlarm as RegimeAlarmMsg
 from riser_msgs.msg import RiserState as RiserStateMsg
 from riser_msgs.msg import StabilityAssessment as StabilityAssessmentMsg
@@ -21,6 +23,7 @@ from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
 from .monitor.alarm_logic import DIAGNOSTIC_LEVEL
+from .monitor.fatigue import FatigueSummary
 from .monitor.heave import harmonic_share
 from .monitor.records import AlarmOutput, HeaveEstimate, RiserStateSummary, StabilityResult
 from .physics.model.regime import AlarmLevel, Regime
@@ -55,15 +58,19 @@ def heave_from_point_stamped(msg) -> tuple[float, float]:
     return from_stamp(msg.header.stamp), float(msg.point.z)
 
 
-def heave_to_point_stamped(t_s: float, h_m: float, frame_id: str = ""):
-    """(t [s], heave [m]) -> geometry_msgs/PointStamped (the screened samples on heave/screened)."""
-    from geometry_msgs.msg import PointStamped
-
-    m = PointStamped()
+def heave_sample_to_msg(t_s: float, h_m: float, epoch: int = 0, frame_id: str = ""):
+    """An accepted sample -> riser_msgs/HeaveSample (heave/screened)."""
+    m = HeaveSampleMsg()
     m.header.stamp = to_stamp(t_s)
     m.header.frame_id = frame_id
-    m.point.z = float(h_m)
+    m.heave_m = float(h_m)
+    m.epoch = _u32(epoch)
     return m
+
+
+def msg_to_heave_sample(m) -> tuple[float, float, int]:
+    """riser_msgs/HeaveSample -> (t [s], heave [m], screening epoch)."""
+    return from_stamp(m.header.stamp), float(m.heave_m), int(m.epoch)
 
 
 # ---- HeaveEstimate ----------------------------------------------------------------------
@@ -188,6 +195,40 @@ def msg_to_state(m: RiserStateMsg) -> RiserStateSummary:
         predicted_max_deflection_m=m.predicted_max_deflection_m,
         predicted_max_bending_stress_pa=m.predicted_max_bending_stress_pa,
         predicted_regime=_regime(m.predicted_regime))
+
+
+# ---- Fatigue ----------------------------------------------------------------------------
+def fatigue_to_msg(f: FatigueSummary, frame_id: str = "") -> FatigueMsg:
+    m = FatigueMsg()
+    m.header.stamp = to_stamp(f.stamp_s)
+    m.header.frame_id = frame_id
+    m.sn_curve = f.sn_curve
+    m.stress_concentration_factor = float(f.stress_concentration_factor)
+    m.design_fatigue_factor = float(f.design_fatigue_factor)
+    m.depth_m = np.asarray(f.depth_m, dtype=float)
+    m.damage = np.asarray(f.damage, dtype=float)
+    m.damage_rate_per_year = np.asarray(f.damage_rate_per_year, dtype=float)
+    m.worst_station = _u32(f.worst_station)
+    m.worst_depth_m = float(f.worst_depth_m)
+    m.max_damage = float(f.max_damage)
+    m.max_damage_rate_per_year = float(f.max_damage_rate_per_year)
+    m.remaining_life_years = float(f.remaining_life_years)
+    m.counted_time_s = float(f.counted_time_s)
+    m.store_path = f.store_path
+    return m
+
+
+def msg_to_fatigue(m: FatigueMsg) -> FatigueSummary:
+    return FatigueSummary(
+        stamp_s=from_stamp(m.header.stamp), sn_curve=m.sn_curve,
+        stress_concentration_factor=m.stress_concentration_factor,
+        design_fatigue_factor=m.design_fatigue_factor,
+        depth_m=np.asarray(m.depth_m, dtype=float), damage=np.asarray(m.damage, dtype=float),
+        damage_rate_per_year=np.asarray(m.damage_rate_per_year, dtype=float),
+        worst_station=int(m.worst_station), worst_depth_m=m.worst_depth_m,
+        max_damage=m.max_damage, max_damage_rate_per_year=m.max_damage_rate_per_year,
+        remaining_life_years=m.remaining_life_years, counted_time_s=m.counted_time_s,
+        store_path=m.store_path)
 
 
 # ---- RegimeAlarm and /diagnostics --------------------------------------------------------

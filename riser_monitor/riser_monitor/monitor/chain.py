@@ -46,6 +46,7 @@ from ..physics.model.regime import Regime
 from .alarm_logic import AlarmLogic
 from .assessment import assess_stability
 from .config import HEAVE_POINTS, LOOKAHEADS, MonitorConfig  # noqa: F401  (re-exported)
+from .fatigue import FatigueStage, FatigueSummary
 from .heave import HeaveEstimatorConfig, HeaveWindow, harmonic_share
 from .records import AlarmOutput, HeaveEstimate, LookAhead, RiserStateSummary, StabilityResult
 
@@ -257,52 +258,109 @@ class SimulatorStage:
     """Screened samples (+ estimate, stability) -> RiserStateSummary: the nonlinear riser driven
     by the measured heave, with the look-ahead (map from the StabilityResult, or a forward run)."""
 
-    def __init__(self, params: RiserParams, config: MonitorConfig):
+    def __init__(self, params: RiserParams, config: MonitorConfig, *,
+                 fatigue_store_name: str = "riser"):
         from ..physics.nonlinear.fdm import VALIDITY_SLOPE_SQUARED, RiserSimulator
 
         self.params = params
         self.config = config
         self.sim = RiserSimulator(params, segments=config.segments,
                                   initial_amplitude=config.initial_amplitude)
-        self.validity_limit = VALIDITY_SLOPE_SQUARED
         S = self.sim.segments
         self.station_index = np.unique(np.round(np.linspace(0, S, min(config.stations, S + 1)))
                                        .astype(int))
         self.depth_m = self.sim.z_m[self.station_index]
+        self.validity_limit = VALIDITY_SLOPE_SQUARED
         self.lookahead_mode = config.lookahead   # "auto" resolves on the first stability result
         self._t0 = math.nan                # data time of simulated time 0
         self._tb: list = []                # buffered sample times (data time)
-        self._hb: list = []
+        self._hb: list = []                # buffered drive heave (mean removed, ramped) [m]
         self._mean_m = 0.0
+        self._mean_known = not config.subtract_mean
+        self._epoch = 0                    # screening discontinuities seen
+        self._held = False                 # the model is held; the next sample resumes it
+        self._ramp = (math.nan, 0.0)       # (data time the drive resumed, drive heave then)
+        self.waited_samples = 0            # samples not driven: no mean known yet
+        self.holds = 0                     # holds (gaps > max_bridge_s, discontinuities)
         self._next_state_s = -math.inf
         self._next_forward_s = -math.inf
         self.look = LookAhead()
+        self._forward = None
+        # fatigue (issue 15): hot-spot stress sampled through the simulator's observer hook
+        self.fatigue = (FatigueStage(params, config.fatigue, self.sim.disc, self.station_index,
+                                     store_name=fatigue_store_name)
+                        if config.fatigue.enabled else None)
+        self._fatigue_out: FatigueSummary | None = None
 
     @property
     def sim_data_time_s(self) -> float:
         return self._t0 + self.sim.time_s if math.isfinite(self._t0) else -math.inf
 
-    def add_samples(self, samples) -> None:
+    @property
+    def epoch(self) -> int:
+        return self._epoch
+
+    @property
+    def waiting_for_mean(self) -> bool:
+        """The model is not driven until a valid estimate gave the heave's mean."""
+        return not self._mean_known
+
+    def _drive(self, t: float, h: float) -> float:
+        """Drive heave of a sample: mean removed; within ``resume_ramp_s`` after a resumption
+        blended from the held drive d0 by w = (1 - cos(pi (t - t_r) / T_ramp)) / 2."""
+        d = h - self._mean_m
+        t_r, d0 = self._ramp
+        ramp = self.config.resume_ramp_s
+        if math.isfinite(t_r) and t - t_r < ramp:
+            w = 0.5 * (1.0 - math.cos(math.pi * max(0.0, t - t_r) / ramp))
+            d = d0 + w * (d - d0)
+        return d
+
+    def hold(self) -> None:
+        """Simulate up to the last buffered sample, then hold the model still until the next
+        sample (its clock skips the hold; the drive then ramps from where it stopped)."""
+        if math.isfinite(self._t0):
+            self._advance_buffer()
+            self._held = True
+            self.holds += 1
+
+    def add_samples(self, samples, epoch: int = 0) -> None:
+        """Buffer accepted samples. ``epoch``: the screen's discontinuity count; a new one (a
+        level step, a clock jump) holds the model and forgets the mean (it waits for a new one)."""
+        if epoch != self._epoch:
+            self._epoch = epoch
+            self.hold()
+            if self.config.subtract_mean:
+                self._mean_known = False
         for t, h in samples:
+            if not self._mean_known:
+                self.waited_samples += 1
+                continue
             if not math.isfinite(self._t0):
                 self._t0 = t
                 self._tb, self._hb = [t], [h - self._mean_m]
                 continue
-            if t - self._tb[-1] > self.config.max_bridge_s:
-                # a long dropout: do not invent heave for it.  Simulate up to the last sample
-                # before the gap, then hold the model still across the gap (its clock skips it)
+            if self._held or t - self._tb[-1] > self.config.max_bridge_s:
+                # a dropout (or a hold): do not invent heave for it.  Simulate up to the last
+                # sample before it, hold the model still across it (its clock skips it), then
+                # ramp the drive from where it stopped to the measured heave (no step load)
                 self._advance_buffer()
+                d0 = self._hb[-1] if self._hb else 0.0
                 self._t0 += t - self.sim_data_time_s
-                self._tb, self._hb = [t], [h - self._mean_m]
+                self._held = False
+                self._ramp = (t, d0)
+                self._tb, self._hb = [t], [d0]
                 continue
             self._tb.append(t)
-            self._hb.append(h - self._mean_m)
+            self._hb.append(self._drive(t, h))
 
     def observe(self, est: HeaveEstimate, stability: StabilityResult | None) -> None:
         """A new estimate (its mean is subtracted from later samples) and the stability result
         answering it (None for an invalid estimate): update the look-ahead."""
-        if est.valid and self.config.subtract_mean and math.isfinite(est.mean_m):
+        if est.valid and self.config.subtract_mean and math.isfinite(est.mean_m) \
+                and est.epoch == self._epoch:
             self._mean_m = est.mean_m
+            self._mean_known = True
         if stability is None:
             return
         if self.lookahead_mode == "auto":
@@ -314,7 +372,8 @@ class SimulatorStage:
                                   regime=stability.regime,
                                   validity_exceeded=stability.predicted_validity_exceeded,
                                   source="equilibrium_map")
-        elif self.lookahead_mode == "forward" and est.valid and est.stamp_s >= self._next_forward_s:
+        elif self.lookahead_mode == "forward" and est.valid and math.isfinite(self._t0) \
+                and est.stamp_s >= self._next_forward_s:
             self._next_forward_s = est.stamp_s + self.config.lookahead_period_s
             self.look = self._forward_run(est)
 
@@ -330,7 +389,19 @@ class SimulatorStage:
         self._next_state_s = t_new + self.config.state_period_s
         if not self._advance_buffer():
             return None
+        if self.fatigue is not None:
+            self._fatigue_out = self.fatigue.after_advance(t_new) or self._fatigue_out
         return self.summary(t_new)
+
+    def pop_fatigue(self) -> FatigueSummary | None:
+        """The fatigue summary of the newest count since the last call (None if none)."""
+        out, self._fatigue_out = self._fatigue_out, None
+        return out
+
+    def close(self) -> None:
+        """Count and commit the fatigue of what was simulated; close the store."""
+        if self.fatigue is not None:
+            self.fatigue.close()
 
     def _advance_buffer(self) -> bool:
         """Run the model through the buffered samples; False when there was nothing to run."""
@@ -346,7 +417,11 @@ class SimulatorStage:
         def heave(t_rel):
             return np.interp(np.asarray(t_rel) + t0, tb, hb)
 
-        self.sim.advance(duration, heave)
+        if self.fatigue is not None:
+            self.sim.advance(duration, heave, observer=self.fatigue.observer(t0),
+                             observe_every_s=self.config.fatigue.sample_period_s)
+        else:
+            self.sim.advance(duration, heave)
         # keep the newest sample: it starts the next interpolation interval
         self._tb, self._hb = [self._tb[-1]], [self._hb[-1]]
         return True
@@ -425,13 +500,18 @@ class MonitorPipeline:
         accepted = self.estimator.push(t_s, h_m)
         if accepted:
             self.alarm.on_heave(accepted[-1][0])
-            if self.simulator is not None:
-                self.simulator.add_samples(accepted)
+        if self.simulator is not None and (accepted or
+                                           self.estimator.window.epoch != self.simulator.epoch):
+            self.simulator.add_samples(accepted, self.estimator.window.epoch)
         if self.simulator is not None and self.simulator.due():
             state = self.simulator.advance()
             if state is not None:
                 self.alarm.on_state(state)
                 out.append(state)
+            fat = self.simulator.pop_fatigue()
+            if fat is not None:
+                self.alarm.on_fatigue(fat)
+                out.append(fat)
         if self.estimator.due():
             out.extend(self._estimate_and_judge(None))
         return out
@@ -455,6 +535,11 @@ class MonitorPipeline:
         self.latest_alarm = alarm
         out.append(alarm)
         return out
+
+    def close(self) -> None:
+        """Commit and close what holds files (the fatigue store)."""
+        if self.simulator is not None:
+            self.simulator.close()
 
     def run(self, t_s, h_m) -> list:
         """Push whole arrays; returns every output (convenience for offline analysis)."""

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from ..physics.model.params import RiserParams
 from ..settings import as_plain_dict, from_plain_dict, nested, setting, validate_fields
 from .alarm_logic import AlarmPolicy
+from .fatigue import FatigueConfig
 from .heave import HeaveEstimatorConfig
 
 HEAVE_POINTS = ("auto", "harmonic", "spectral")
@@ -32,6 +33,8 @@ class MonitorConfig:
     estimator: HeaveEstimatorConfig = nested(HeaveEstimatorConfig, node="heave_estimator",
                                              description="sliding-window estimator")
     alarm: AlarmPolicy = nested(AlarmPolicy, node="alarm", description="alarm policy")
+    fatigue: FatigueConfig = nested(FatigueConfig, node="simulator",
+                                    description="rainflow + Miner damage (issue 15)")
     lowest_frequency_rad_s: float = setting(
         0.1, unit="rad/s", minimum=0.0, exclusive_minimum=True, node="heave_estimator",
         description="lowest heave frequency the monitor must judge (paper section 3.3 maps: "
@@ -74,6 +77,10 @@ class MonitorConfig:
     max_bridge_s: float = setting(30.0, unit="s", minimum=0.0, exclusive_minimum=True,
                                   node="simulator",
                                   description="longer sample gaps hold the model still")
+    resume_ramp_s: float = setting(10.0, unit="s", minimum=0.0, exclusive_minimum=True,
+                                   node="simulator",
+                                   description="after a hold the drive ramps (raised cosine) to "
+                                   "the measured heave over this long")
     lookahead: str = setting("auto", unit="", choices=LOOKAHEADS, node="simulator",
                              description="look-ahead: equilibrium map (from the stability "
                              "result), forward run, auto (map when present, else forward), none")

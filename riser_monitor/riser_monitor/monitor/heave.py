@@ -21,6 +21,7 @@ coverage and the quality figure.  Everything is deterministic (no clocks, no ran
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -63,6 +64,23 @@ class HeaveEstimatorConfig:
                                      description="longest run of suspects still rejected as a spike")
     min_spike_reference: int = setting(20, unit="-", integer=True, minimum=1, ros=False,
                                        description="accepted samples needed before spikes are tested")
+    max_heave_rate_m_s: float = setting(15.0, unit="m/s", minimum=0.0, exclusive_minimum=True,
+                                        description="fastest physical heave (5 m at 2.2 rad/s: 11 m/s)")
+    max_heave_accel_m_s2: float = setting(30.0, unit="m/s^2", minimum=0.0, exclusive_minimum=True,
+                                          description="largest physical heave acceleration (5 m at "
+                                          "2.2 rad/s: 24 m/s^2)")
+    heave_noise_m: float = setting(0.25, unit="m", minimum=0.0, exclusive_minimum=True,
+                                   description="sensor noise allowed on top of the rate and "
+                                   "acceleration bounds")
+    hampel_window: int = setting(32, unit="-", integer=True, minimum=1,
+                                 description="accepted samples of the local (Hampel) spike scale")
+    hampel_threshold: float = setting(6.0, unit="-", minimum=0.0, exclusive_minimum=True,
+                                      description="local robust z-score above which a sample is "
+                                      "a spike")
+    max_stamp_jump_s: float = setting(5.0, unit="s", minimum=0.0, exclusive_minimum=True,
+                                      description="stamps further ahead are held until confirmed")
+    clock_jump_samples: int = setting(5, unit="-", integer=True, minimum=1,
+                                      description="consistent samples that confirm a clock jump")
     gap_min_s: float = setting(1.5, unit="s", minimum=0.0, exclusive_minimum=True,
                                description="a spacing above max(gap_min_s, gap_factor x median "
                                "dt) is a gap")
@@ -233,9 +251,27 @@ class HeaveWindow(SampleScreen):
     def estimate(self, now_s: float | None = None) -> HeaveEstimate:
         """Fit the window. With ``now_s`` (a clock ahead of the newest sample) the window
         is first slid to end at ``now_s``, so a sensor that stops drains the window."""
+        newest = self.newest_accepted_s
         if now_s is not None and math.isfinite(now_s):
             self._trim(max(now_s, self._newest_t))
         t, h = self.samples()
         est = estimate_window(t, h, self.config, rejected_count=len(self._rejected),
                               rejected_total=self.rejected_total)
-        return est
+        return self.annotate(est, now_s, newest)
+
+    def annotate(self, est: HeaveEstimate, now_s: float | None, newest_s: float) -> HeaveEstimate:
+        """The estimate with the screening's figures: age, rejections by reason, stamp faults
+        and the latest discontinuity in the reason."""
+        age = 0.0
+        if now_s is not None and math.isfinite(now_s) and math.isfinite(newest_s):
+            age = max(0.0, now_s - newest_s)
+        notes = [est.reason] if est.reason else []
+        stamp = self.stamp_note()
+        if stamp:
+            notes.append("stamps: " + stamp)
+        if self.discontinuities and est.sample_count and \
+                est.stamp_s - self.discontinuities[-1][0] < self.config.window_s and not est.valid:
+            t_d, why = self.discontinuities[-1]
+            notes.append(f"{why} at {t_d:.1f} s: re-estimating")
+        return dataclasses.replace(est, age_s=age, rejected_by_reason=self.rejected_counts(),
+                                   epoch=self.epoch, reason="; ".join(notes))

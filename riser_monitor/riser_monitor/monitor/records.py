@@ -44,6 +44,9 @@ class HeaveEstimate:
     quality: float                    # 0..1
     valid: bool
     reason: str = ""                  # why not valid ("" when valid)
+    age_s: float = 0.0                # data time from the newest accepted sample to the estimate [s]
+    rejected_by_reason: tuple = ()    # ((reason, count since start), ...) of the screening
+    epoch: int = 0                    # screening discontinuities (level steps, clock jumps) so far
 
     def heave_at(self, t_s):
         """The harmonic fit evaluated at absolute time(s) ``t_s`` [m]."""

@@ -34,6 +34,7 @@ ESTIMATE_TOPIC = "heave/estimate"
 STABILITY_TOPIC = "riser/stability"
 STATE_TOPIC = "riser/state"
 ALARM_TOPIC = "riser/alarm"
+FATIGUE_TOPIC = "riser/fatigue"
 MARKER_TOPIC = "riser/markers"
 DIAGNOSTICS_TOPIC = "/diagnostics"
 
@@ -295,6 +296,11 @@ def shipped_parameter_names() -> set:
     for section in data.values():
         names.update((section or {}).get("ros__parameters", {}))
     return names
+
+
+def declare_fatigue(node):
+    """``fatigue.*`` (read-only), frozen into FatigueConfig (declared by the simulator)."""
+    return declare_monitor_config(node, "simulator").fatigue
 
 
 def default_params_file() -> str:

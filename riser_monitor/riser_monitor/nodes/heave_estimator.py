@@ -4,7 +4,8 @@ Subscribes ``platform/heave`` (geometry_msgs/PointStamped, z = heave [m] positiv
 std_msgs/Float64 with ``input_type:=float64``, stamped on arrival with the node clock),
 sensor-data QoS.  Publishes
 
-* every accepted (screened) sample on ``heave/screened`` (PointStamped, reliable): the samples
+* every accepted (screened) sample on ``heave/screened`` (riser_msgs/HeaveSample with the
+  screening epoch, reliable): the samples
   that drive the simulator, so a sample is screened once, here;
 * riser_msgs/HeaveEstimate on ``heave/estimate`` (reliable) every ``estimate_period_s`` of DATA
   time (sample stamps), computed in the callback of the sample that makes it due, so the
@@ -47,7 +48,7 @@ class HeaveEstimatorNode(Node):
         self.received = 0
         self.pub = self.create_publisher(conversions.HeaveEstimateMsg, c.ESTIMATE_TOPIC,
                                          c.reliable_qos())
-        self.screened_pub = self.create_publisher(PointStamped, c.SCREENED_TOPIC,
+        self.screened_pub = self.create_publisher(conversions.HeaveSampleMsg, c.SCREENED_TOPIC,
                                                   c.reliable_qos(1000))
         if self.input_type == "pointstamped":
             self.create_subscription(PointStamped, c.HEAVE_TOPIC, self._on_point, c.sensor_qos(depth))
@@ -70,8 +71,9 @@ class HeaveEstimatorNode(Node):
     def _push(self, t_s: float, h_m: float) -> None:
         self.received += 1
         accepted = self.stage.push(t_s, h_m)
+        epoch = self.stage.window.epoch
         for t, h in accepted:
-            self.screened_pub.publish(conversions.heave_to_point_stamped(t, h, self.frame_id))
+            self.screened_pub.publish(conversions.heave_sample_to_msg(t, h, epoch, self.frame_id))
         if accepted:
             self.clock.saw(accepted[-1][0], self._now_s())
         if self.stage.due():

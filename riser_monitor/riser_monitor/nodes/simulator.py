@@ -1,6 +1,7 @@
 """``simulator``: the nonlinear finite-difference riser (paper eq. 4) driven by the MEASURED heave.
 
-Subscribes ``heave/screened`` (the estimator's accepted samples: NaN, spikes, duplicate and
+Subscribes ``heave/screened`` (riser_msgs/HeaveSample: the estimator's accepted samples and
+its screening epoch; NaN, spikes, duplicate and
 out-of-order stamps never reach the model, and no sample is screened twice), buffers them and,
 every ``state_period_s`` of data time, advances ``physics.nonlinear.fdm.RiserSimulator`` to the
 newest sample (heave linearly interpolated between samples; gaps longer than ``max_bridge_s``
@@ -15,13 +16,20 @@ faster-than-real-time run of a copy of the model under the fitted harmonic heave
 ``lookahead_horizon_s`` every ``lookahead_period_s``, prediction = peaks of the second half),
 ``auto`` (map when the stability results carry one, else forward) or ``none``.
 Stage: ``riser_monitor.monitor.chain.SimulatorStage``.
+
+Fatigue (issue 15, ``fatigue.*``, monitor/fatigue.py): the hot-spot stress at the stations is
+sampled every ``fatigue.sample_period_s`` through the simulator's observer hook,
+rainflow-counted, and the Miner damage (DNV-RP-C203 ``fatigue.sn_curve``) accumulated in an
+SQLite store (``fatigue.store_path``; default ``$XDG_STATE_HOME/riser_monitor/
+fatigue_<namespace>_<riser fingerprint>.sqlite``), committed every
+``fatigue.commit_interval_s`` of data time and at shutdown; published as riser_msgs/Fatigue on
+``riser/fatigue`` every ``fatigue.count_period_s``.
 """
 from __future__ import annotations
 
 import sys
 import time
 
-from geometry_msgs.msg import PointStamped
 from rclpy.node import Node
 from visualization_msgs.msg import MarkerArray
 
@@ -43,26 +51,41 @@ class SimulatorNode(Node):
                                       read_only=True)
         self.frame_id = c.declare(self, "frame_id", "riser", "frame_id of states and markers",
                                   read_only=True)
-        self.sim = SimulatorStage(self.params, self.config)
+        ns = self.get_namespace().strip("/").replace("/", "_") or "riser"
+        self.sim = SimulatorStage(self.params, self.config, fatigue_store_name=ns)
         self._estimate = None
         self.pub = self.create_publisher(conversions.RiserStateMsg, c.STATE_TOPIC, c.reliable_qos())
         self.marker_pub = self.create_publisher(MarkerArray, c.MARKER_TOPIC, c.reliable_qos(1))
+        self.fatigue_pub = self.create_publisher(conversions.FatigueMsg, c.FATIGUE_TOPIC,
+                                                 c.reliable_qos())
         q = c.reliable_qos()
-        self.create_subscription(PointStamped, c.SCREENED_TOPIC, self._on_sample,
+        self.create_subscription(conversions.HeaveSampleMsg, c.SCREENED_TOPIC, self._on_sample,
                                  c.reliable_qos(1000))
         self.create_subscription(conversions.HeaveEstimateMsg, c.ESTIMATE_TOPIC,
                                  self._on_estimate, q)
         self.create_subscription(conversions.StabilityAssessmentMsg, c.STABILITY_TOPIC,
                                  self._on_stability, q)
+        self.received = 0                 # screened samples taken (tests)
         self.advance_cpu_s = 0.0          # wall time spent in the model (bench: real-time margin)
         self.advanced_s = 0.0             # simulated seconds
         self.get_logger().info(
             f"simulator: S = {self.config.segments}, dt = {self.sim.sim.dt_s * 1e3:.2f} ms, "
             f"a state every {self.config.state_period_s:g} s of data time, look-ahead "
             f"{self.config.lookahead}")
+        fat = self.sim.fatigue
+        if fat is not None:
+            ctr = fat.counter
+            self.get_logger().info(
+                f"fatigue: {self.config.fatigue.sn_curve}, SCF {self.config.fatigue.scf:g}, "
+                f"store {fat.store_path} ("
+                + (f"resumed: max damage {float(ctr.total_damage().max()):.3g}, "
+                   f"{ctr.counted_s:.0f} s counted, last stamp {ctr.last_stamp_s:.1f}"
+                   if ctr.resumed else "new") + ")")
 
-    def _on_sample(self, msg: PointStamped) -> None:
-        self.sim.add_samples([conversions.heave_from_point_stamped(msg)])
+    def _on_sample(self, msg) -> None:
+        self.received += 1
+        t, h, epoch = conversions.msg_to_heave_sample(msg)
+        self.sim.add_samples([(t, h)], epoch)
         if not self.sim.due():
             return
         before = self.sim.sim.time_s
@@ -73,6 +96,9 @@ class SimulatorNode(Node):
             return
         self.advanced_s += self.sim.sim.time_s - before
         self.pub.publish(conversions.state_to_msg(state, self.frame_id))
+        fat = self.sim.pop_fatigue()
+        if fat is not None:
+            self.fatigue_pub.publish(conversions.fatigue_to_msg(fat, self.frame_id))
         if self.markers:
             self.marker_pub.publish(conversions.state_to_markers(
                 state, self.params.yield_stress_pa, self.frame_id,
@@ -85,6 +111,15 @@ class SimulatorNode(Node):
     def _on_stability(self, msg) -> None:
         if self._estimate is not None:
             self.sim.observe(self._estimate, conversions.msg_to_stability(msg))
+
+
+    def destroy_node(self):
+        """Count and commit the fatigue simulated so far, close the store, then destroy."""
+        try:
+            self.sim.close()
+        except Exception as exc:   # never lose the node's shutdown over the store
+            self.get_logger().error(f"fatigue store not closed cleanly: {exc}")
+        return super().destroy_node()
 
 
 def main(args=None) -> int:
