@@ -130,7 +130,8 @@ def test_nodes_declare_typed_ranged_described_parameters_from_the_fields(ros, tm
     assert d.type == ParameterType.PARAMETER_STRING and "harmonic" in d.additional_constraints
     # heave_point is declared by the stability node only (the one place the point is chosen)
     assert [n.get_name() for n in nodes if n.has_parameter("heave_point")] == ["stability"]
-    assert [n.get_name() for n in nodes if n.has_parameter("input_type")] == ["heave_estimator"]
+    # the simulator no longer subscribes the raw heave (it takes heave/screened)
+    assert not by["simulator"].has_parameter("input_type")
     # the suite's effective configuration is the shipped one
     cfg = by["monitor"].configuration
     assert cfg["tension_model"] == "extensible" and cfg["monitor"]["state_period_s"] == 0.5

@@ -34,6 +34,7 @@ Usage::
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
 import sys
 from pathlib import Path
@@ -41,6 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from ..maps.store import GridMap, MapMismatchError
+from .screening import Decimator
 from ..physics.model.params import RiserParams
 from ..physics.model.regime import Regime
 from .alarm_logic import AlarmLogic
@@ -58,6 +60,7 @@ def load_floquet(params: RiserParams, path: str = "") -> tuple[GridMap, str]:
     """The Floquet map for ``params`` (MapMismatchError for another riser) and its name."""
     from ..maps import stability_maps as sm
     grid = sm.load_floquet_map(params, path or None)
+    check_kind(grid, "floquet", f"floquet_map_path {path}" if path else "the shipped Floquet map")
     if path:
         return grid, Path(path).name
     found = sm.find_floquet_map_path(params)  # the shipped file that answered (same search)
@@ -73,6 +76,7 @@ def load_equilibrium(params: RiserParams, path: str = "") -> tuple[GridMap | Non
     """
     if path:
         grid = GridMap.load(path, expected=params)
+        check_kind(grid, "equilibrium", f"equilibrium_map_path {path}")
         return grid, Path(path).name
     try:
         from ..maps.equilibrium_maps import load_equilibrium_map
@@ -95,6 +99,22 @@ def _map_name(grid: GridMap, path: str) -> str:
         if key in grid.metadata:
             return Path(str(grid.metadata[key])).name
     return f"{grid.kind} map {grid.fingerprint}"
+
+
+class MapKindError(ValueError):
+    """A map file of another kind than the one configured (Floquet vs equilibrium)."""
+
+
+def check_kind(grid: GridMap, kind: str, what: str) -> None:
+    """Refuse a map of another kind, in one line (never a KeyError at the first estimate)."""
+    if grid.kind != kind:
+        def name(k):
+            return _KIND_NAMES.get(k, f"a {k} map")
+        raise MapKindError(f"{what} holds {name(grid.kind)}, not {name(kind)} "
+                           f"(variables: {', '.join(sorted(grid.variables))})")
+
+
+_KIND_NAMES = {"floquet": "a Floquet map", "equilibrium": "an equilibrium map"}
 
 
 def check_map(grid: GridMap, params: RiserParams, what: str) -> None:
@@ -148,13 +168,17 @@ class EstimatorStage:
 
     def __init__(self, config: HeaveEstimatorConfig, period_s: float):
         self.window = HeaveWindow(config)
+        self.decimator = Decimator(config.max_input_rate_hz)
         self.period_s = float(period_s)
         self._next_s = -math.inf
         self.latest: HeaveEstimate | None = None
         self.fits = 0                     # estimates computed (a test counts one per period)
 
     def push(self, t_s: float, h_m: float) -> list:
-        """Screen a raw sample; returns the samples it made accepted."""
+        """Thin (above max_input_rate_hz) and screen a raw sample; returns the samples it made
+        accepted."""
+        if not self.decimator.push(t_s, h_m):
+            return []
         return self.window.push(t_s, h_m)
 
     def due(self) -> bool:
@@ -162,6 +186,9 @@ class EstimatorStage:
 
     def estimate(self, now_s: float | None = None) -> HeaveEstimate:
         est = self.window.estimate(now_s)
+        extra = self.decimator.counts()
+        if extra:
+            est = dataclasses.replace(est, rejected_by_reason=est.rejected_by_reason + extra)
         self.fits += 1
         if now_s is None:
             # the data-time schedule: the next estimate one period after this sample.  An
@@ -205,8 +232,10 @@ class StabilityStage:
                  equilibrium_map: GridMap | None = None, map_name: str = "",
                  heave_point_mode: str = "auto", min_harmonic_fraction: float = 0.5,
                  equilibrium_note: str = ""):
+        check_kind(floquet_map, "floquet", "the Floquet map")
         check_map(floquet_map, params, "Floquet")
         if equilibrium_map is not None:
+            check_kind(equilibrium_map, "equilibrium", "the equilibrium map")
             check_map(equilibrium_map, params, "equilibrium")
         if critical_set_down_m is None:
             from ..physics.linear.buckling import critical_set_down_m as _critical

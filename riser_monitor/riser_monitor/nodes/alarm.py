@@ -5,9 +5,17 @@ hysteresis of ``monitor.alarm_logic`` (OK / WARN / ALARM / CRITICAL / STALE; see
 One update per heave estimate, exactly as the offline pipeline does: on the stability
 assessment that answers a valid estimate, or on the invalid estimate itself.  A timer turns
 the alarm STALE when no estimate arrives: the data clock then runs on as ``newest stamp +
-time since it arrived`` (``monitor.chain.DataClock``; sensor and monitor clocks need not agree).  /diagnostics carries
+time since it arrived`` (so sensor and monitor clocks need not agree).  /diagnostics carries
 one DiagnosticStatus (name ``<namespace>/riser_monitor``, level OK/WARN/ERROR/STALE,
 key-values), published on every update and at ``diagnostics_period_s``.
+
+Input faults seen on the ROS graph (monitor/graph_checks.py, every ``diagnostics_period_s``):
+``platform/heave`` offered with another type than ``input_type``, or by two publishers ->
+STALE with that reason; another publisher of ``riser/alarm`` (a second suite in the namespace)
+-> every reason says so and /diagnostics is ERROR.  Before any heave estimate arrives the node
+still publishes STALE ("no heave estimate yet" or the input fault) on its timer.  The data clock
+is the newest estimate's ``stamp + age_s`` (its newest accepted sample plus the silence after it)
+plus the time since that estimate arrived, so STALE is measured from the last accepted sample.
 """
 from __future__ import annotations
 
@@ -20,6 +28,7 @@ from rclpy.node import Node
 from .. import conversions
 from ..monitor.alarm_logic import AlarmLogic
 from ..monitor.chain import DataClock
+from ..monitor.graph_checks import HEAVE_TYPES, input_faults, suite_notes
 from . import _common as c
 
 
@@ -38,9 +47,12 @@ class AlarmNode(Node):
                                    "DiagnosticStatus name", read_only=True)
         self.hardware_id = c.declare(self, "hardware_id", ns.strip("/") or "riser",
                                      "DiagnosticStatus hardware_id", read_only=True)
+        self.input_type = c.declare(self, "input_type", "pointstamped",
+                                    "heave message type expected on platform/heave",
+                                    read_only=True, choices=c.INPUT_TYPES)
         self.logic = AlarmLogic(self.policy, self.params.yield_stress_pa)
         self.latest = None
-        self.clock = DataClock()
+        self.clock = DataClock()          # newest data time seen (stamp + age) and its arrival
         self.pub = self.create_publisher(conversions.RegimeAlarmMsg, c.ALARM_TOPIC, c.reliable_qos())
         self.diag_pub = self.create_publisher(DiagnosticArray, c.DIAGNOSTICS_TOPIC, c.reliable_qos())
         q = c.reliable_qos()
@@ -55,13 +67,33 @@ class AlarmNode(Node):
     def _clock_s(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
 
+    def check_graph(self) -> None:
+        """Heave type / second sensor / second suite, from the graph (monitor/graph_checks.py)."""
+        heave = self.resolve_topic_name(c.HEAVE_TOPIC)
+        alarm = self.resolve_topic_name(c.ALARM_TOPIC)
+
+        def fqn(info):
+            if info.node_name == "_NODE_NAME_UNKNOWN_":      # discovery not complete yet
+                return "an unknown node"
+            return f"{info.node_namespace.rstrip('/')}/{info.node_name}"
+
+        pubs = [(fqn(i), i.topic_type) for i in self.get_publishers_info_by_topic(heave)]
+        faults = input_faults(heave, pubs, HEAVE_TYPES[self.input_type])
+        notes = suite_notes({alarm: [fqn(i) for i in self.get_publishers_info_by_topic(alarm)]})
+        if faults != self.logic.input_faults or notes != self.logic.notes:
+            for line in faults + notes:
+                self.get_logger().error(line)
+        self.logic.input_faults = faults
+        self.logic.notes = notes
+
     def data_now_s(self) -> float:
         return self.clock.now_s(self._clock_s())
 
     def _on_estimate(self, msg) -> None:
         est = conversions.msg_to_heave_estimate(msg)
         if est.sample_count > 0:
-            self.clock.saw(est.stamp_s, self._clock_s())
+            self.clock.saw(est.stamp_s + (est.age_s if math.isfinite(est.age_s) else 0.0),
+                           self._clock_s())
         self.logic.on_estimate(est)
         if not est.valid:
             self._update(est.stamp_s)
@@ -78,14 +110,19 @@ class AlarmNode(Node):
         self.logic.on_fatigue(conversions.msg_to_fatigue(msg))
 
     def _on_timer(self) -> None:
+        self.check_graph()
         now = self.data_now_s()
         if not math.isfinite(now):
+            # no heave yet: say so (and why, when the graph tells) without starting the data
+            # clock on the node clock (the sensor's clock may differ)
+            self._publish(self.logic.waiting(self._clock_s()))
             return
-        if self.latest is None or self.clock.silent_s(self._clock_s()) > self.policy.stale_after_s:
+        heave_age = now - self.logic.last_heave_s if math.isfinite(self.logic.last_heave_s) \
+            else math.inf
+        if self.latest is None or heave_age > self.policy.stale_after_s or self.logic.input_faults:
             self._update(now)
         elif self.latest is not None:
-            self.diag_pub.publish(conversions.alarm_to_diagnostics(
-                self.latest, self.diag_name, self.hardware_id, self.get_clock().now().to_msg()))
+            self._publish(self.latest, alarm=False)
 
     def _update(self, stamp_s: float) -> None:
         now = stamp_s if math.isfinite(stamp_s) else self.data_now_s()
@@ -93,9 +130,16 @@ class AlarmNode(Node):
             return
         out = self.logic.update(now)
         self.latest = out
-        self.pub.publish(conversions.alarm_to_msg(out, self.frame_id))
-        self.diag_pub.publish(conversions.alarm_to_diagnostics(
-            out, self.diag_name, self.hardware_id, self.get_clock().now().to_msg()))
+        self._publish(out)
+
+    def _publish(self, out, alarm: bool = True) -> None:
+        if alarm:
+            self.pub.publish(conversions.alarm_to_msg(out, self.frame_id))
+        diag = conversions.alarm_to_diagnostics(out, self.diag_name, self.hardware_id,
+                                                self.get_clock().now().to_msg())
+        if self.logic.notes:
+            diag.status[0].level = bytes([2])          # ERROR: another suite in the namespace
+        self.diag_pub.publish(diag)
 
 
 def main(args=None) -> int:

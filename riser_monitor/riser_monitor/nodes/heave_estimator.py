@@ -41,7 +41,7 @@ class HeaveEstimatorNode(Node):
         self.frame_id = c.declare(self, "frame_id", "platform",
                                   "frame_id of the published estimates and screened samples",
                                   read_only=True)
-        depth = c.declare(self, "heave_qos_depth", 50, "history depth of the heave subscription",
+        depth = c.declare(self, "heave_qos_depth", 500, "history depth of the heave subscription",
                           read_only=True, int_range=(1, 10000))
         self.stage = EstimatorStage(self.config, self.period_s)
         self.clock = DataClock()
