@@ -6,7 +6,6 @@ where the row is about the graph; a real process where the row is about start-up
 from __future__ import annotations
 
 import dataclasses
-import math
 import os
 import subprocess
 import sys

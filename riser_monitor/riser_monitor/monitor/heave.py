@@ -81,6 +81,8 @@ class HeaveEstimatorConfig:
                                       description="stamps further ahead are held until confirmed")
     clock_jump_samples: int = setting(5, unit="-", integer=True, minimum=1,
                                       description="consistent samples that confirm a clock jump")
+    restart_gap_s: float = setting(20.0, unit="s", minimum=0.0, exclusive_minimum=True,
+                                   description="an outage longer than this restarts the window")
     max_input_rate_hz: float = setting(25.0, unit="Hz", minimum=0.0, exclusive_minimum=True,
                                        description="faster heave is thinned to this rate before "
                                        "screening (first sample per bin: no added latency)")
