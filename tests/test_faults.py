@@ -55,7 +55,7 @@ def critical():
 
 def pipeline(floquet_map, critical, **estimator):
     cfg = MonitorConfig(estimator=HeaveEstimatorConfig(window_s=WINDOW_S, **estimator),
-                        estimate_period_s=PERIOD_S, state_period_s=PERIOD_S, segments=100,
+                        lowest_frequency_rad_s=13.0 / WINDOW_S, estimate_period_s=PERIOD_S, state_period_s=PERIOD_S, segments=100,
                         lookahead="none", use_equilibrium_map=False,
                         alarm=AlarmPolicy(stale_after_s=STALE_AFTER_S,
                                           stale_exit_updates=EXIT_UPDATES))

@@ -89,7 +89,7 @@ def test_two_suites_in_one_namespace_are_reported_loudly(ros, maps):
     alarms = alarms_of(ros)
     diags = ros.collect(ros.create_node("diag_probe"), DiagnosticArray, "/diagnostics")
     feed = HeaveFeeder(ros, input_node=first["heave_estimator"])
-    feed.wait_matched(4)
+    feed.wait_matched(2)          # the two estimators (the simulators take heave/screened)
     feed.harmonic(3.0, 1.6, 0.0, 50.0, rate_hz=5.0)
     assert ros.spin_until(lambda: alarms and "ANOTHER MONITOR" in alarms[-1].reason,
                           timeout_s=10.0), alarms[-1].reason if alarms else "no alarm"
