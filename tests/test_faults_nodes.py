@@ -131,7 +131,7 @@ def test_a_stopped_sensor_is_stale_measured_from_its_last_sample_without_flicker
     nodes = build(ros, maps[0])
     alarms = alarms_of(ros)
     feed = HeaveFeeder(ros, input_node=nodes["heave_estimator"])
-    feed.wait_matched(2)
+    feed.wait_matched(chain=True)
     feed.harmonic(3.0, 1.6, 0.0, 50.0, rate_hz=5.0)
     last_sent = time.monotonic()
     assert ros.spin_until(lambda: alarms and alarms[-1].level == AlarmLevel.STALE, timeout_s=10.0)
