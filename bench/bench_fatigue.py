@@ -3,9 +3,10 @@
 Baseline (same process, same heave, same chunks): ``SimulatorStage`` without fatigue, S = 400,
 101 stations, the shipped extensible riser, 1 s chunks of 10 Hz heave (what the live node and
 the offline analysis do).  Ours: the same with ``FatigueConfig()`` defaults (stress sampled
-every 0.1 s through the observer hook at 202 hot spots, rainflow every 60 s), store in memory,
-in an SQLite file (WAL, synchronous FULL, a commit every 60 s), and counting every 10 s.  Repeats are
-interleaved; medians reported.  Also the parts: one hot-spot sample, one count of 10 s.
+every 0.1 s, recorded inside the simulator's kernel at the w'' stencil nodes, 202 hot spots,
+the compiled rainflow every 60 s), store in memory, in an SQLite file (WAL, synchronous FULL, a
+commit every 60 s), and counting every 10 s and 30 s.  Repeats are interleaved; medians
+reported.  Also the parts: the kernel recording alone, one hot-spot sample, one count of 10 s.
 
     PYTHONPATH=riser_monitor .venv/bin/python bench/bench_fatigue.py [--seconds 300] [--repeats 5]
 """
@@ -59,6 +60,7 @@ def main(argv=None) -> int:
     configs = {"simulator only": FatigueConfig(enabled=False),
                "fatigue, store in memory": FatigueConfig(store_path=":memory:"),
                "fatigue, SQLite file": FatigueConfig(store_path=tmp),
+               "fatigue, count every 30 s": FatigueConfig(count_period_s=30.0),
                "fatigue, count every 10 s": FatigueConfig(count_period_s=10.0)}
     walls = {k: [] for k in configs}
     stage = None
@@ -93,19 +95,24 @@ def main(argv=None) -> int:
     w0 = time.perf_counter()
     c.count()
     cnt = time.perf_counter() - w0
-    # the hook alone: the same simulator, a no-op observer every 0.1 s vs none
+    # the recording alone: the same simulator, advance vs advance_recorded at the stencil nodes
     from riser_monitor.physics.nonlinear.fdm import RiserSimulator
-    hook = {"none": [], "no-op observer": []}
+    hook = {"none": [], "recorded": []}
+    depths = f.probe_depths_m
     for _ in range(args.repeats):
         for name in hook:
             sim = RiserSimulator(p, 400, initial_amplitude=1e-5)
-            kw = {} if name == "none" else {"observer": lambda s: None, "observe_every_s": 0.1}
             w0 = time.perf_counter()
             for k in range(int(args.seconds)):
-                sim.advance(1.0, lambda t: args.amplitude * np.sin(args.omega * np.asarray(t)), **kw)
+                heave = lambda t: args.amplitude * np.sin(args.omega * np.asarray(t))  # noqa: E731
+                if name == "none":
+                    sim.advance(1.0, heave)
+                else:
+                    sim.advance_recorded(1.0, heave, depths, record_every_s=0.1)
             hook[name].append(time.perf_counter() - w0)
-    h0, h1 = statistics.median(hook["none"]), statistics.median(hook["no-op observer"])
-    print(f"  observer hook alone (RiserSimulator.advance, 1 s chunks): {h0:.3f} s -> {h1:.3f} s "
+    h0, h1 = statistics.median(hook["none"]), statistics.median(hook["recorded"])
+    print(f"  kernel recording alone (RiserSimulator.advance -> advance_recorded at "
+          f"{depths.size} stencil nodes every 0.1 s, 1 s chunks): {h0:.3f} s -> {h1:.3f} s "
           f"wall, +{(h1 - h0) / h0 * 100:.1f} %")
     print(f"  parts: one hot-spot stress vector formed alone (202 stresses) {hs * 1e6:.1f} us; "
           f"one rainflow count of 10 s x 202 signals {cnt * 1e3:.2f} ms")

@@ -65,3 +65,29 @@ def test_one_sample_at_a_time_and_non_finite_input():
     assert len(whole) == 3
     with pytest.raises(ValueError, match="finite"):
         rf.push([np.nan])
+
+
+def test_compiled_bank_of_many_signals_counts_bitwise_as_fatpack():
+    """The compiled loop over 64 hot spots at once (push_flat, the counter's form) closes, signal
+    after signal, exactly fatpack's cycles of each whole record, and keeps exactly its residue
+    (the held-back newest sample aside)."""
+    rng = np.random.default_rng(11)
+    y = np.cumsum(rng.normal(size=(1500, 64)), axis=0)
+    y[:, ::3] = np.round(y[:, ::3])
+    rf = StreamingRainflow(64)
+    got = [[] for _ in range(64)]
+    i = 0
+    while i < len(y):
+        k = int(rng.integers(1, 200))
+        a, b, counts = rf.push_flat(y[i:i + k])
+        bounds = np.concatenate(([0], np.cumsum(counts)))
+        for j in range(64):
+            got[j].append(np.column_stack((a, b))[bounds[j]:bounds[j + 1]])
+        i += k
+    residues = rf.residues
+    for j in range(64):
+        whole_cycles, whole_residue = count_whole_record(y[:, j])
+        flush_cycles, flush_residue = rf.flush_cycles(j)
+        assert np.array_equal(np.vstack(got[j] + [flush_cycles]), whole_cycles)
+        assert np.array_equal(flush_residue, whole_residue)
+        assert np.array_equal(residues[j], rf.closed_residue(j)[:residues[j].size])

@@ -276,7 +276,7 @@ class SimulatorStage:
         self._next_forward_s = -math.inf
         self.look = LookAhead()
         self._forward = None
-        # fatigue (issue 15): hot-spot stress sampled through the simulator's observer hook
+        # fatigue (issue 15): hot-spot stress from samples recorded inside the simulator's kernel
         self.fatigue = (FatigueStage(params, config.fatigue, self.sim.disc, self.station_index,
                                      store_name=fatigue_store_name)
                         if config.fatigue.enabled else None)
@@ -399,8 +399,10 @@ class SimulatorStage:
             return np.interp(np.asarray(t_rel) + t0, tb, hb)
 
         if self.fatigue is not None:
-            self.sim.advance(duration, heave, observer=self.fatigue.observer(t0),
-                             observe_every_s=self.config.fatigue.sample_period_s)
+            # samples recorded inside the kernel (one call per chunk, no Python per sample)
+            rec = self.sim.advance_recorded(duration, heave, self.fatigue.probe_depths_m,
+                                            record_every_s=self.config.fatigue.sample_period_s)
+            self.fatigue.take_record(t0, rec)
         else:
             self.sim.advance(duration, heave)
         # keep the newest sample: it starts the next interpolation interval

@@ -182,13 +182,11 @@ class FatigueCounter:
         t_last = self._buf_t[-1]
         self._counted_stamps = self._buf_t
         self._buf_t, self._buf_y = [], []
-        cycles = self.rainflow.push(y)
-        sizes = np.array([len(c) for c in cycles])
+        start, end, sizes = self.rainflow.push_flat(y)
         closed = int(sizes.sum())
         if closed:
-            cyc = np.concatenate([c for c in cycles if len(c)])
             which = np.repeat(np.arange(self.hotspots), sizes)
-            rng = self.effective_ranges_pa(cyc[:, 0], cyc[:, 1])
+            rng = self.effective_ranges_pa(start, end)
             self.damage += self._per_hotspot_damage(which, rng, 1.0)
             self.cycles += sizes
             nb = HISTOGRAM_EDGES_PA.size
@@ -231,16 +229,10 @@ class FatigueCounter:
     def total_damage(self) -> np.ndarray:
         """Closed cycles plus the residue as half cycles, per hot spot [-]."""
         if self._residue_damage is None:
-            res = [self.rainflow.closed_residue(j) for j in range(self.hotspots)]
-            sizes = np.array([max(r.size - 1, 0) for r in res])
-            if sizes.sum():
-                a = np.concatenate([r[:-1] for r in res if r.size > 1])
-                b = np.concatenate([r[1:] for r in res if r.size > 1])
-                which = np.repeat(np.arange(self.hotspots), sizes)
-                self._residue_damage = self._per_hotspot_damage(
-                    which, self.effective_ranges_pa(a, b), 0.5)
-            else:
-                self._residue_damage = np.zeros(self.hotspots)
+            a, b, sizes = self.rainflow.closed_residue_pairs()
+            which = np.repeat(np.arange(self.hotspots), sizes)
+            self._residue_damage = self._per_hotspot_damage(
+                which, self.effective_ranges_pa(a, b), 0.5)
         return self.damage + self._residue_damage
 
     def damage_rate_per_year(self) -> np.ndarray:
@@ -254,10 +246,11 @@ class FatigueCounter:
 
 
 class FatigueStage:
-    """Hot-spot stresses of a RiserSimulator sampled through its observer hook, counted.
+    """Hot-spot stresses of a RiserSimulator recorded inside its kernel, counted.
 
-    ``observer(t0_data_s)`` returns the callable to hand to ``RiserSimulator.advance``;
-    ``after_advance()`` counts / commits when due and returns a :class:`FatigueSummary` when
+    The chain advances the simulator with ``advance_recorded(duration, heave,
+    probe_depths_m, record_every_s=sample_period_s)`` and hands the record to
+    ``take_record(t0_data_s, rec)``; ``after_advance()`` counts / commits when due and returns a :class:`FatigueSummary` when
     a count happened.
     """
 
@@ -297,16 +290,18 @@ class FatigueStage:
         self._gd = avg @ np.asarray(disc.ss_d, dtype=float)
         self._g = np.ascontiguousarray(avg @ np.asarray(disc.ss_c, dtype=float)) \
             if disc.n_axial_states else None
+        self._dz = disc.dz_m
         self._dz2 = disc.dz_m**2
         inner = (self.station_index > 0) & (self.station_index < S)
         self._inner = inner
         ii = self.station_index[inner]
-        # nodes the observer copies: each inner station and its two neighbours (w'' stencil)
+        # nodes recorded: each inner station and its two neighbours (w'' stencil)
         self._nodes = np.concatenate((ii - 1, ii, ii + 1))
-        self._raw_t: list = []            # raw samples (stamp, w at _nodes, h, x), turned into
-        self._raw_w: list = []            # stresses once per count (numpy on whole blocks)
-        self._raw_h: list = []
-        self._raw_x: list = []
+        # raw samples (stamp, w at _nodes, h, x) in preallocated rows, turned into stresses once
+        # per count (numpy on whole blocks); grown by doubling when a count period is longer
+        self._n_raw = 0
+        self._alloc_raw(int(config.count_period_s / config.sample_period_s) + 64,
+                        disc.n_axial_states)
         self._next_count_s = -math.inf
         self.latest: FatigueSummary | None = None
 
@@ -334,26 +329,48 @@ class FatigueStage:
         return self.stress_from_raw(sim.deflection_m[self._nodes][None, :], [sim.heave_m],
                                     sim.axial_state[None, :])[0]
 
-    def observer(self, t0_data_s: float):
-        """The callable for ``RiserSimulator.advance(observer=...)``: copies the raw state only
-        (w at the stencil nodes, heave, axial state); stresses are formed per count."""
-        nodes, rt, rw, rh, rx = self._nodes, self._raw_t, self._raw_w, self._raw_h, self._raw_x
+    def _alloc_raw(self, rows: int, n_axial: int) -> None:
+        old = (self._raw_t, self._raw_w, self._raw_h, self._raw_x) if self._n_raw else None
+        self._raw_t = np.empty(rows)
+        self._raw_w = np.empty((rows, self._nodes.size))
+        self._raw_h = np.empty(rows)
+        self._raw_x = np.empty((rows, n_axial))
+        if old is not None:
+            k = self._n_raw
+            for new, prev in zip((self._raw_t, self._raw_w, self._raw_h, self._raw_x), old):
+                new[:k] = prev[:k]
 
-        def observe(sim):
-            rt.append(t0_data_s + sim.time_s)
-            rw.append(sim.deflection_m[nodes])
-            rh.append(sim.heave_m)
-            rx.append(sim.axial_state.copy())
-        return observe
+    @property
+    def probe_depths_m(self) -> np.ndarray:
+        """Depths of the stencil nodes to record (``RiserSimulator.advance_recorded``) [m]."""
+        return self._nodes * self._dz
+
+    def take_record(self, t0_data_s: float, rec: dict) -> None:
+        """Keep the samples of one ``advance_recorded(probe_depths_m, record_every_s=
+        sample_period_s)`` call (w at the stencil nodes, heave, axial state, recorded inside
+        the compiled kernel: no Python per sample); stresses are formed per count."""
+        k = rec["time_s"].size
+        if not k:
+            return
+        if not np.array_equal(rec["probe_nodes"], self._nodes):
+            raise ValueError("record's probe nodes are not the fatigue stencil nodes")
+        i = self._n_raw
+        if i + k > self._raw_t.size:
+            self._alloc_raw(2 * (i + k), self._raw_x.shape[1])
+        self._raw_t[i:i + k] = t0_data_s + rec["time_s"]
+        self._raw_w[i:i + k] = rec["deflection_m"]
+        self._raw_h[i:i + k] = rec["heave_m"]
+        self._raw_x[i:i + k] = rec["axial_state"]
+        self._n_raw = i + k
 
     def flush_raw(self) -> None:
         """Turn the raw samples into hot-spot stresses and hand them to the counter."""
-        if not self._raw_t:
+        k = self._n_raw
+        if not k:
             return
-        stress = self.stress_from_raw(np.vstack(self._raw_w), self._raw_h, np.vstack(self._raw_x))
-        self.counter.push_block(self._raw_t, stress)
-        for buf in (self._raw_t, self._raw_w, self._raw_h, self._raw_x):
-            buf.clear()
+        stress = self.stress_from_raw(self._raw_w[:k], self._raw_h[:k], self._raw_x[:k])
+        self.counter.push_block(self._raw_t[:k], stress)
+        self._n_raw = 0
 
     def after_advance(self, now_s: float) -> FatigueSummary | None:
         if not now_s >= self._next_count_s:

@@ -30,6 +30,21 @@ SCHEMA_VERSION = 1
 MEMORY = ":memory:"
 
 
+def _blob(values) -> bytes:
+    """Float array as little-endian float64 bytes (histograms and residues; JSON text cost
+    ~30 ms per commit of 202 hot spots, bench/bench_fatigue.py)."""
+    return np.ascontiguousarray(values, dtype="<f8").tobytes()
+
+
+def _floats(value) -> np.ndarray:
+    """Inverse of :func:`_blob`; JSON text (stores written before the blobs) is read too."""
+    if isinstance(value, (bytes, memoryview)):
+        if len(value) % 8:
+            raise FatigueStoreError(f"fatigue store: a float array of {len(value)} bytes (corrupt)")
+        return np.frombuffer(value, dtype="<f8").astype(float)
+    return np.asarray(json.loads(value), dtype=float)
+
+
 class FatigueStoreError(RuntimeError):
     """The store cannot be used (corrupt, locked, unwritable); nothing was reset."""
 
@@ -154,8 +169,8 @@ class FatigueStore:
         return {
             "damage": np.array([r[1] for r in rows], dtype=float),
             "cycles": np.array([r[2] for r in rows], dtype=float),
-            "histograms": [np.asarray(json.loads(r[3]), dtype=float) for r in rows],
-            "residues": [np.asarray(json.loads(r[4]), dtype=float) for r in rows],
+            "histograms": [_floats(r[3]) for r in rows],
+            "residues": [_floats(r[4]) for r in rows],
             "last_values": [math.nan if r[5] is None else float(r[5]) for r in rows],
             "trends": [int(r[6]) for r in rows],
             "last_stamp_s": float(last_stamp), "counted_s": float(counted),
@@ -165,9 +180,8 @@ class FatigueStore:
                counted_s: float) -> None:
         """Write the whole state in one transaction (durable when this returns); ``rainflow``
         is the StreamingRainflow of all hot spots."""
-        lv, tr = rainflow.last_values, rainflow.trends
-        rows = [(float(damage[i]), float(cycles[i]), json.dumps(np.asarray(histograms[i]).tolist()),
-                 json.dumps(rainflow.residues[i].tolist()),
+        lv, tr, residues = rainflow.last_values, rainflow.trends, rainflow.residues
+        rows = [(float(damage[i]), float(cycles[i]), _blob(histograms[i]), _blob(residues[i]),
                  None if not math.isfinite(lv[i]) else float(lv[i]), int(tr[i]), i)
                 for i in range(self.hotspots)]
         try:

@@ -1,28 +1,39 @@
 """Streaming rainflow counting: chunk by chunk, the residue carried over, the same cycles as
 counting the whole record at once.
 
-The counting itself is the four-point rainflow method of the ``fatpack`` library
-(``fatpack.find_rainflow_cycles``, the stack algorithm; for a closed history it counts the
-same cycles as ASTM E1049-85 section 5.4.4).  fatpack was chosen over the ``rainflow``
-package because it returns the residue (the open reversals left on the stack) next to the
-closed cycles: that residue IS the state of the count, so feeding ``residue + new reversals``
-continues the count exactly where it stopped.  ``rainflow`` exposes only the cycles of a whole
-record (the residue as half cycles), so a stream would have to re-implement its stack.
+The counting is the four-point rainflow method (ASTM E1049-85 section 5.4.4 for a closed
+history; the stack algorithm of the ``fatpack`` library, ``fatpack.find_rainflow_cycles``):
+each new reversal S3 is pushed on the stack; while the stack holds four or more reversals
+S0 S1 S2 S3 (the newest last) and |S2 - S1| <= |S1 - S0| and |S2 - S1| <= |S3 - S2|, the
+cycle (S1, S2) is closed and S1, S2 leave the stack.  The stack left (the residue) IS the
+state of the count, so pushing the next chunk's reversals onto it continues the count exactly
+where it stopped.
 
-What this module adds is the exact reversal extraction across chunk borders: the newest
-sample is not yet known to be a reversal (the signal may go on in the same direction), so it
-is held back with the direction of the run that ended in it (``last_value``, ``trend``), and
-plateaus (equal samples) do not make reversals.  The whole record's reversals are its first
-sample, every interior point where the direction of change flips, and its last sample; the
-stream has counted exactly the whole record's closed cycles after any chunk, and
-``flush_cycles`` adds those that closing the record (its last sample as a reversal) would
-close.  The residue left is counted as half cycles where damage is reported (ASTM E1049
-5.4.4 (d)).  Tested: tests/test_fatigue_rainflow.py.
+The reversal search and the counting run in one compiled loop (numba; a plain-Python
+fallback gives the same numbers) over all signals of a bank (the hot spots) and all samples
+of a block: no per-signal Python call, no re-feeding of the residue.  ``fatpack`` (chosen
+over the ``rainflow`` package because it returns the residue next to the closed cycles) is
+kept as the reference: the tests check that the stream's cycles and residues are bitwise
+those of ``fatpack`` on the whole record (tests/test_fatigue_rainflow.py).
+
+Reversals across chunk borders: the newest sample is not yet known to be a reversal (the
+signal may go on in the same direction), so it is held back with the direction of the run that
+ended in it (``last_values``, ``trends``), and plateaus (equal samples) do not make reversals.
+The whole record's reversals are its first sample, every interior point where the direction of
+change flips, and its last sample; the stream has counted exactly the whole record's closed
+cycles after any chunk, and ``flush_cycles`` adds those that closing the record (its last
+sample as a reversal) would close.  The residue left is counted as half cycles where damage is
+reported (ASTM E1049 5.4.4 (d)).
 """
 from __future__ import annotations
 
 import numpy as np
 from fatpack import find_rainflow_cycles
+
+try:  # numba is optional: the plain-Python loop gives the same numbers, slower
+    import numba
+except ImportError:  # pragma: no cover - numba is in requirements.txt
+    numba = None
 
 _EMPTY = np.zeros((0, 2))
 
@@ -50,84 +61,149 @@ def count_whole_record(y) -> tuple[np.ndarray, np.ndarray]:
     return (np.asarray(cyc, dtype=float).reshape(-1, 2), np.asarray(res, dtype=float))
 
 
+def _count_block_py(z, first, trends, stack, stack_len, out_from, out_to, out_count):
+    """Reversals and four-point counting of a block ``z`` (rows = samples, one column per
+    signal), in place: ``trends``, ``stack`` (m, cap), ``stack_len`` (m,) are the state;
+    ``z[0]`` is the held-back newest sample of the previous block unless ``first`` (then it is
+    the record's first sample, a reversal).  Closed cycles go to ``out_from`` / ``out_to``
+    signal after signal (in closing order), ``out_count[j]`` of them for signal j."""
+    rows, m = z.shape
+    c = 0
+    for j in range(m):
+        tr = trends[j]
+        n = stack_len[j]
+        c0 = c
+        prev = z[0, j]
+        if first:
+            stack[j, n] = prev
+            n += 1
+        for k in range(1, rows):
+            v = z[k, j]
+            s = 1 if v > prev else (-1 if v < prev else 0)
+            if s != 0:
+                if tr != 0 and s != tr:          # z[k-1] is a reversal: push, count
+                    stack[j, n] = prev
+                    n += 1
+                    while n >= 4:
+                        s0 = stack[j, n - 4]
+                        s1 = stack[j, n - 3]
+                        s2 = stack[j, n - 2]
+                        s3 = stack[j, n - 1]
+                        d2 = abs(s2 - s1)
+                        if d2 <= abs(s1 - s0) and d2 <= abs(s3 - s2):
+                            out_from[c] = s1
+                            out_to[c] = s2
+                            c += 1
+                            stack[j, n - 3] = s3
+                            n -= 2
+                        else:
+                            break
+                tr = s
+            prev = v
+        trends[j] = tr
+        stack_len[j] = n
+        out_count[j] = c - c0
+
+
+_count_block = numba.njit(cache=True)(_count_block_py) if numba is not None else _count_block_py
+
+
 class StreamingRainflow:
     """Rainflow counts of ``n_signals`` signals fed together in sample blocks (rows = samples);
     see the module docstring.
 
     State per signal (everything a durable store must keep): ``residues[j]`` (reversals on
     the stack), ``last_values[j]`` (newest sample, NaN before the first) and ``trends[j]``
-    (+1/-1 direction of the run ending there, 0 unknown).  The reversal search runs on the
-    whole block at once (numpy); fatpack then runs once per signal that has new reversals.
+    (+1/-1 direction of the run ending there, 0 unknown).  One compiled call per block counts
+    all signals (:func:`_count_block`); ``push_flat`` returns the cycles as flat arrays (what
+    the damage sum wants), ``push`` as one array per signal.
     """
 
     def __init__(self, n_signals: int = 1, residues=None, last_values=None, trends=None):
         self.n_signals = int(n_signals)
         m = self.n_signals
-        self.residues = [np.asarray(r, dtype=float).reshape(-1) for r in residues] \
+        res = [np.asarray(r, dtype=float).reshape(-1) for r in residues] \
             if residues is not None else [np.zeros(0) for _ in range(m)]
+        if len(res) != m:
+            raise ValueError(f"residues: {len(res)} given for {m} signals")
+        self._len = np.array([r.size for r in res], dtype=np.int64)
+        self._stack = np.zeros((m, max(16, 2 * int(self._len.max(initial=0)))))
+        for j, r in enumerate(res):
+            self._stack[j, :r.size] = r
         self.last_values = np.full(m, np.nan) if last_values is None else \
             np.asarray(last_values, dtype=float).reshape(m).copy()
         self.trends = np.zeros(m, dtype=np.int8) if trends is None else \
             np.asarray(trends, dtype=np.int8).reshape(m).copy()
-        if len(self.residues) != m:
-            raise ValueError(f"residues: {len(self.residues)} given for {m} signals")
 
-    def push(self, y) -> list:
-        """Feed a block (n samples, n_signals) (1-D: one signal); returns, per signal, the
-        cycles (k, 2) [from, to] it closed."""
+    @property
+    def residues(self) -> list:
+        """Per signal, the reversals on the stack (copies) [signal units]."""
+        return [self._stack[j, :n].copy() for j, n in enumerate(self._len)]
+
+    def push_flat(self, y) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Feed a block (n samples, n_signals) (1-D: one signal); returns (from, to, per-signal
+        count): the closed cycles of all signals, signal after signal, in closing order."""
         y = np.asarray(y, dtype=float)
         if y.ndim == 1:
             y = y.reshape(-1, 1) if self.n_signals == 1 else y.reshape(1, -1)
         m = self.n_signals
         if y.shape[1] != m:
             raise ValueError(f"block has {y.shape[1]} signals, expected {m}")
+        counts = np.zeros(m, dtype=np.int64)
         if y.shape[0] == 0:
-            return [_EMPTY] * m
+            return np.zeros(0), np.zeros(0), counts
         if not np.all(np.isfinite(y)):
             raise ValueError("stress samples must be finite")
         started = np.isfinite(self.last_values)
         if not (started.all() or not started.any()):
             raise ValueError("all signals of a bank start together")
         first = not started.any()
-        z = y if first else np.vstack((self.last_values, y))
-        sg = np.sign(np.diff(z, axis=0)).astype(np.int8)           # (n', m)
-        k = np.arange(sg.shape[0])[:, None]
-        idx = np.maximum.accumulate(np.where(sg != 0, k, -1), axis=0)
-        cols = np.arange(m)[None, :]
-        filled = np.where(idx >= 0, sg[np.maximum(idx, 0), cols], self.trends[None, :])
-        prev = np.vstack((self.trends[None, :], filled))[:-1]
-        rev = (sg != 0) & (prev != 0) & (sg != prev)               # reversal at z[k]
-        if first:
-            rev = np.vstack((rev, np.zeros((1, m), dtype=bool)))
-            rev[0, :] = True                                       # a record starts with one
-        if len(filled):
-            self.trends = filled[-1].astype(np.int8)
+        z = y if first else np.vstack((self.last_values[None, :], y))
+        need = int(self._len.max(initial=0)) + z.shape[0] + 1
+        if need > self._stack.shape[1]:
+            grown = np.zeros((m, max(need, 2 * self._stack.shape[1])))
+            grown[:, :self._stack.shape[1]] = self._stack
+            self._stack = grown
+        cap = (int(self._len.sum()) + m * z.shape[0]) // 2 + 1
+        out_from, out_to = np.empty(cap), np.empty(cap)
+        trends = self.trends.astype(np.int64)
+        _count_block(np.ascontiguousarray(z), first, trends, self._stack, self._len,
+                     out_from, out_to, counts)
+        self.trends = trends.astype(np.int8)
         self.last_values = z[-1].copy()
-        jj, kk = np.nonzero(rev.T)                                 # sorted by signal
-        vals = z[kk, jj]
-        bounds = np.searchsorted(jj, np.arange(m + 1))
-        out = []
-        for j in range(m):
-            a, b = bounds[j], bounds[j + 1]
-            if a == b:
-                out.append(_EMPTY)
-                continue
-            stack = np.concatenate((self.residues[j], vals[a:b]))
-            if stack.size < 4:
-                self.residues[j] = stack
-                out.append(_EMPTY)
-                continue
-            cyc, res = find_rainflow_cycles(stack)
-            self.residues[j] = np.asarray(res, dtype=float)
-            out.append(np.asarray(cyc, dtype=float).reshape(-1, 2) if len(cyc) else _EMPTY)
-        return out
+        c = int(counts.sum())
+        return out_from[:c], out_to[:c], counts
+
+    def push(self, y) -> list:
+        """Feed a block (n samples, n_signals) (1-D: one signal); returns, per signal, the
+        cycles (k, 2) [from, to] it closed."""
+        a, b, counts = self.push_flat(y)
+        cyc = np.column_stack((a, b))
+        bounds = np.concatenate(([0], np.cumsum(counts)))
+        return [cyc[bounds[j]:bounds[j + 1]] if counts[j] else _EMPTY
+                for j in range(self.n_signals)]
 
     def closed_residue(self, j: int = 0) -> np.ndarray:
         """Signal j's residue with the held-back newest sample appended as the record's end."""
-        res, last = self.residues[j], self.last_values[j]
+        res, last = self._stack[j, :self._len[j]], self.last_values[j]
         if not np.isfinite(last) or (res.size and res[-1] == last):
             return res.copy()
         return np.concatenate((res, [last]))
+
+    def closed_residue_pairs(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Consecutive reversal pairs (from, to, per-signal count) of every signal's
+        :meth:`closed_residue` (the half cycles), signal after signal, without a Python loop."""
+        m, n = self.n_signals, self._len
+        last = self.last_values
+        top = self._stack[np.arange(m), np.maximum(n - 1, 0)]
+        add = np.isfinite(last) & ((n == 0) | (top != last))
+        ext = np.zeros((m, self._stack.shape[1] + 1))
+        ext[:, :-1] = self._stack
+        ext[np.arange(m)[add], n[add]] = last[add]
+        size = n + add
+        counts = np.maximum(size - 1, 0)
+        mask = np.arange(ext.shape[1] - 1)[None, :] < counts[:, None]
+        return ext[:, :-1][mask], ext[:, 1:][mask], counts
 
     def flush_cycles(self, j: int = 0) -> tuple[np.ndarray, np.ndarray]:
         """(cycles, residue) closing signal j's record now would give (state unchanged)."""

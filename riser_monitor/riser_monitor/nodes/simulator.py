@@ -15,7 +15,7 @@ faster-than-real-time forward run of a copy of the model under the fitted harmon
 second half), ``auto`` (map when present, else forward) or ``none``.
 
 Fatigue (issue 15, ``fatigue.*``, monitor/fatigue.py): the hot-spot stress at the stations is
-sampled every ``fatigue.sample_period_s`` through the simulator's observer hook,
+sampled every ``fatigue.sample_period_s`` recorded inside the simulator's kernel,
 rainflow-counted, and the Miner damage (DNV-RP-C203 ``fatigue.sn_curve``) accumulated in an
 SQLite store (``fatigue.store_path``; default ``$XDG_STATE_HOME/riser_monitor/
 fatigue_<namespace>_<riser fingerprint>.sqlite``), committed every

@@ -237,7 +237,7 @@ def axial_hold_matrices(a: np.ndarray, b: np.ndarray, dt: float):
 # ---------------------------------------------------------------------------------------
 def _verlet_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, csel, ssd, cols, phi, g0, g1,
                      damp_e, damp_q, damp_e2, damp_q2, peak_w, peak_curv, state, probes, rec_every,
-                     rec_out, prof_every, prof_out, td_bottom_out, e_in):
+                     rec_out, prof_every, prof_out, td_bottom_out, e_in, x_out):
     """n Strang-split Verlet steps, D(dt/2) V(dt) D(dt/2) each.
 
     Between two steps the two half drag flows are applied as one exact D(dt) (the flow is
@@ -250,6 +250,8 @@ def _verlet_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, csel, ssd, cols, 
     the sum is taken in the same order as the full C x, so the numbers are the same.  ``state`` = [max_slope2_since_reset, slope2_now]
     (raw (w_{j+1} - w_j)^2).  e_in: (S,) accumulates 0.5 (T_d(t_{n+1}) - T_d(t_n)) (w_{j+1} - w_j)^2
     per half node (work of the tension fluctuation, eq. 1 multiplied by w_t, times dz^2).
+    Recording (every ``rec_every`` steps): w and v at ``probes``, T_d at the bottom half node,
+    and the axial state x (``x_out`` (n_rec, m): T_d anywhere = C x + D h follows from it).
     """
     S = w.shape[0] - 1
     ns = x.shape[0]
@@ -326,6 +328,8 @@ def _verlet_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, csel, ssd, cols, 
                 rec_out[nrec, p] = w[probes[p]]
                 rec_out[nrec, npr + p] = vp * damp_e / (1.0 + damp_q * abs(vp))   # v at t_{i+1}
             td_bottom_out[nrec] = th[S - 1] - t0h[S - 1]
+            for a_ in range(ns):
+                x_out[nrec, a_] = x[a_]
             nrec += 1
         if prof_every > 0 and (i + 1) % prof_every == 0 and nprof < prof_out.shape[0]:
             for j in range(S + 1):
@@ -526,18 +530,21 @@ class RiserSimulator:
         self._advance(duration_s, heave_m, observer=observer, observe_every_s=observe_every_s)
 
     def advance_recorded(self, duration_s: float, heave_m, probe_depths_m=(), record_every: int = 0,
-                         profile_every: int = 0, n_steps: int | None = None):
-        """As ``advance`` and also record, every ``record_every`` steps, w and w_t at the nodes
-        nearest ``probe_depths_m`` and T_d at the bottom half node, and every ``profile_every``
-        steps the whole deflection profile.
+                         profile_every: int = 0, n_steps: int | None = None, *,
+                         record_every_s: float = 0.0):
+        """As ``advance`` and also record, every ``record_every`` steps (or, when
+        ``record_every_s`` > 0, every that many seconds rounded to whole steps, at least one),
+        w and w_t at the nodes nearest ``probe_depths_m``, T_d at the bottom half node and the
+        axial state, and every ``profile_every`` steps the whole deflection profile.
 
         Returns dict(time_s, deflection_m (n, P), velocity_m_s (n, P), td_bottom_n (n,),
-        profile_time_s, profiles_m (m, S+1), probe_nodes).
+        heave_m (n,), axial_state (n, m), profile_time_s, profiles_m (k, S+1), probe_nodes).
         """
-        return self._advance(duration_s, heave_m, probe_depths_m, record_every, profile_every, n_steps)
+        return self._advance(duration_s, heave_m, probe_depths_m, record_every, profile_every, n_steps,
+                             record_every_s=record_every_s)
 
     def _advance(self, duration_s, heave_m, probe_depths_m=(), record_every=0, profile_every=0,
-                 n_steps=None, observer=None, observe_every_s=0.0):
+                 n_steps=None, observer=None, observe_every_s=0.0, record_every_s=0.0):
         if not (isinstance(duration_s, (int, float, np.floating)) and math.isfinite(duration_s)
                 and duration_s > 0):
             raise ValueError(f"duration_s must be a finite number > 0, got {duration_s!r}")
@@ -560,6 +567,8 @@ class RiserSimulator:
             h = heave_at_times(heave_m, t0, duration_s, times)
             if dt >= self._dt_stable_for(float(np.max(np.abs(h)))):
                 raise ValueError(f"n_steps={n} gives dt={dt:.4g} s beyond the Verlet limit")
+        if record_every_s > 0:
+            record_every = max(1, int(round(float(record_every_s) / dt)))
         phi, g0, g1 = self._hold(dt)
         c, q = d.lin_damp, d.quad_damp
         damp_e = math.exp(-0.5 * c * dt)
@@ -572,20 +581,23 @@ class RiserSimulator:
         _acceleration_nb(self._w, d.tension_half_n(self._x, float(h[0])), d.bend_coef, d.tens_coef,
                          self._acc)
         if len(probe_depths_m):
-            probes = np.array([min(max(int(round(zd / d.dz_m)), 0), d.segments)
-                               for zd in probe_depths_m], dtype=np.int64)
+            # nearest nodes (rint rounds half to even, as round() did), vectorised: the fatigue
+            # stage records ~300 stencil nodes per chunk
+            probes = np.clip(np.rint(np.asarray(probe_depths_m, dtype=float) / d.dz_m), 0,
+                             d.segments).astype(np.int64)
         else:
             probes = _NO_PROBES
         nrec = n // record_every if record_every > 0 else 0
         nprof = n // profile_every if profile_every > 0 else 0
         rec = np.zeros((nrec, 2 * probes.size))
         tdb = np.zeros(nrec)
+        xrec = np.zeros((nrec, d.n_axial_states))
         prof = np.zeros((nprof, d.segments + 1))
         if observer is None:
             self._kernel(self._w, self._v, self._acc, self._x, h, dt, n, d.bend_coef, d.tens_coef,
                          d.t0_half_n, d.ss_c_sel_t, d.ss_d, d.ss_c_cols, phi, g0, g1, damp_e, damp_q, damp_e2, damp_q2, self._peak_w,
                          self._peak_curv, self._state, probes, int(record_every), rec,
-                         int(profile_every), prof, tdb, self._e_in)
+                         int(profile_every), prof, tdb, self._e_in, xrec)
         else:  # observation hook: the same steps, the kernel entered once per observation
             if record_every or profile_every:
                 raise ValueError("observer and recording cannot be combined")
@@ -596,7 +608,7 @@ class RiserSimulator:
                              d.bend_coef, d.tens_coef, d.t0_half_n, d.ss_c_sel_t, d.ss_d,
                              d.ss_c_cols, phi, g0, g1, damp_e, damp_q, damp_e2, damp_q2,
                              self._peak_w, self._peak_curv, self._state, probes, 0, rec, 0, prof,
-                             tdb, self._e_in)
+                             tdb, self._e_in, xrec)
                 self.time_s = t0 + dt * (i0 + m)
                 self._heave_now = float(h[i0 + m])
                 observer(self)
@@ -612,7 +624,8 @@ class RiserSimulator:
                     "deflection_m": rec[:, :npr], "velocity_m_s": rec[:, npr:], "td_bottom_n": tdb,
                     "profile_time_s": (t0 + dt * profile_every * np.arange(1, nprof + 1)
                                        if nprof else np.zeros(0)),
-                    "profiles_m": prof, "probe_nodes": probes, "dt_s": dt}
+                    "profiles_m": prof, "probe_nodes": probes, "dt_s": dt,
+                    "heave_m": h[record_every * np.arange(1, nrec + 1)], "axial_state": xrec}
         return None
 
     # ---- read-out -----------------------------------------------------------------
@@ -628,6 +641,11 @@ class RiserSimulator:
     @property
     def deflection_m(self) -> np.ndarray:
         return self._w.copy()
+
+    def deflection_at_m(self, nodes, out=None) -> np.ndarray:
+        """w at the node indices ``nodes`` (valid indices) now, into ``out`` if given (no full
+        copy; ``mode="clip"`` spares numpy's buffered copy of ``out``) [m]."""
+        return np.take(self._w, nodes, out=out, mode="clip")
 
     @property
     def velocity_m_s(self) -> np.ndarray:
