@@ -30,21 +30,22 @@ from riser_monitor.physics.model.params import RiserParams  # noqa: E402
 from riser_monitor.physics.nonlinear.fdm import compile_kernel  # noqa: E402
 
 
-def run(params, fatigue: FatigueConfig, seconds: float, a_m: float, omega: float) -> tuple[float, SimulatorStage]:
+def run(params, fatigue: FatigueConfig, seconds: float, a_m: float, omega: float) -> tuple[float, float, SimulatorStage]:
+    """(wall s, process CPU s, stage) of one run."""
     st = SimulatorStage(params, MonitorConfig(lookahead="none", subtract_mean=False,
                                               fatigue=fatigue))
     t = np.arange(0.0, seconds, 0.1)
     h = a_m * np.sin(omega * t)
     st.add_samples(list(zip(t[:10], h[:10])))
     st.advance()
-    w0 = time.perf_counter()
+    w0, c0 = time.perf_counter(), time.process_time()
     for k in range(10, t.size, 10):
         st.add_samples(list(zip(t[k:k + 10], h[k:k + 10])))
         st.advance()
         st.pop_fatigue()
-    wall = time.perf_counter() - w0
+    wall, cpu = time.perf_counter() - w0, time.process_time() - c0
     st.close()
-    return wall, st
+    return wall, cpu, st
 
 
 def main(argv=None) -> int:
@@ -63,16 +64,19 @@ def main(argv=None) -> int:
                "fatigue, count every 30 s": FatigueConfig(count_period_s=30.0),
                "fatigue, count every 10 s": FatigueConfig(count_period_s=10.0)}
     walls = {k: [] for k in configs}
+    cpus = {k: [] for k in configs}
     stage = None
     for r in range(args.repeats):
         for name, cfg in configs.items():
             if name == "fatigue, SQLite file":   # a fresh store each repeat
                 cfg = FatigueConfig(store_path=str(Path(tmp) / f"r{r}.sqlite"))
-            wall, st = run(p, cfg, args.seconds, args.amplitude, args.omega)
+            wall, cpu, st = run(p, cfg, args.seconds, args.amplitude, args.omega)
             walls[name].append(wall)
+            cpus[name].append(cpu)
             if st.fatigue is not None:
                 stage = st
     base = statistics.median(walls["simulator only"])
+    cbase = statistics.median(cpus["simulator only"])
     print(f"configuration: extensible Table 1 riser, S = 400, 101 stations (202 hot spots), "
           f"heave {args.amplitude} m at {args.omega} rad/s, {args.seconds:.0f} s simulated in "
           f"1 s chunks, {args.repeats} interleaved repeats, medians")
@@ -83,6 +87,12 @@ def main(argv=None) -> int:
             f"{(med - base) / base * 100:.1f} % of the simulator"
         print(f"  {name:27s} {med:7.3f} s wall ({args.seconds / med:6.0f}x real time, "
               f"{med / args.seconds * 1e3:.3f} ms per simulated s){extra}")
+    print("  process CPU time (less sensitive to other jobs on a shared machine):")
+    for name, c in cpus.items():
+        med = statistics.median(c)
+        extra = "" if name == "simulator only" else \
+            f", fatigue adds {(med - cbase) / cbase * 100:.1f} % of the simulator"
+        print(f"  {name:27s} {med:7.3f} s CPU ({med / args.seconds * 1e3:.3f} ms per simulated s){extra}")
     f = stage.fatigue
     n = 200
     hs = timeit.timeit(lambda: f.hot_spot_stress_pa(stage.sim), number=n) / n
@@ -102,18 +112,18 @@ def main(argv=None) -> int:
     for _ in range(args.repeats):
         for name in hook:
             sim = RiserSimulator(p, 400, initial_amplitude=1e-5)
-            w0 = time.perf_counter()
+            w0 = time.process_time()
             for k in range(int(args.seconds)):
                 heave = lambda t: args.amplitude * np.sin(args.omega * np.asarray(t))  # noqa: E731
                 if name == "none":
                     sim.advance(1.0, heave)
                 else:
                     sim.advance_recorded(1.0, heave, depths, record_every_s=0.1)
-            hook[name].append(time.perf_counter() - w0)
+            hook[name].append(time.process_time() - w0)
     h0, h1 = statistics.median(hook["none"]), statistics.median(hook["recorded"])
     print(f"  kernel recording alone (RiserSimulator.advance -> advance_recorded at "
-          f"{depths.size} stencil nodes every 0.1 s, 1 s chunks): {h0:.3f} s -> {h1:.3f} s "
-          f"wall, +{(h1 - h0) / h0 * 100:.1f} %")
+          f"{depths.size} stencil nodes every 0.1 s, 1 s chunks): {h0:.3f} s -> {h1:.3f} s CPU"
+          f", +{(h1 - h0) / h0 * 100:.1f} %")
     print(f"  parts: one hot-spot stress vector formed alone (202 stresses) {hs * 1e6:.1f} us; "
           f"one rainflow count of 10 s x 202 signals {cnt * 1e3:.2f} ms")
     return 0
