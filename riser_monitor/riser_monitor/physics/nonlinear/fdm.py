@@ -642,11 +642,6 @@ class RiserSimulator:
     def deflection_m(self) -> np.ndarray:
         return self._w.copy()
 
-    def deflection_at_m(self, nodes, out=None) -> np.ndarray:
-        """w at the node indices ``nodes`` (valid indices) now, into ``out`` if given (no full
-        copy; ``mode="clip"`` spares numpy's buffered copy of ``out``) [m]."""
-        return np.take(self._w, nodes, out=out, mode="clip")
-
     @property
     def velocity_m_s(self) -> np.ndarray:
         return self._v.copy()
