@@ -11,6 +11,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/RiserState.msg"
   "msg/RegimeAlarm.msg"
   "msg/Fatigue.msg"
+  "msg/HeaveSample.msg"
   DEPENDENCIES std_msgs
 )
 

@@ -26,11 +26,12 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
-from .fatigue_store import MEMORY, FatigueStore, resolve_store_path
+from ..settings import setting, validate_fields
+from .fatigue_store import FatigueStore, resolve_store_path
 from .rainflow_stream import StreamingRainflow
 from .sn_curves import SNCurve, curve_names, sn_curve
 
@@ -44,35 +45,35 @@ MEAN_STRESS = ("none", "dnv_base_material")
 class FatigueConfig:
     """Fatigue counting of the simulated riser (SI units)."""
 
-    enabled: bool = True                 # [-] count fatigue in the simulator stage
-    sn_curve: str = "D-cp"               # DNV-RP-C203 curve: <class>[-cp|-fc] (sn_curves.py)
-    scf: float = 1.0                     # [-] stress concentration factor on both terms
-    thickness_m: float = 0.0             # [m] wall thickness for the thickness effect; 0 = riser's
-    mean_stress: str = "none"            # none (welded) | dnv_base_material (section 2.5)
-    design_fatigue_factor: float = 10.0  # DFF [-] (DNV-ST-F201 Table 5-9: high safety class)
-    sample_period_s: float = 0.1         # [s] stress sampled this often (whole steps)
-    count_period_s: float = 60.0         # [s] data time between counts (and summaries); the
-    #                                      count is the stage's main cost (bench/bench_fatigue.py)
-    commit_interval_s: float = 60.0      # [s] data time between durable commits (loss on SIGKILL)
-    rate_window_s: float = 600.0         # [s] window of the damage rate
-    store_path: str = ":memory:"         # :memory: = not kept; "" = $XDG_STATE_HOME/riser_monitor
-    #                                      (what the shipped monitor.yaml sets); a dir or a file
+    enabled: bool = setting(True, unit="", description="count fatigue damage of the simulated riser")
+    sn_curve: str = setting("D-cp", unit="", choices=tuple(curve_names()),
+                            description="DNV-RP-C203 S-N curve <class>[-cp|-fc], e.g. D-cp")
+    scf: float = setting(1.0, unit="-", minimum=0.0, exclusive_minimum=True,
+                         description="stress concentration factor on the hot-spot stress")
+    thickness_m: float = setting(0.0, unit="m", minimum=0.0,
+                                 description="wall thickness of the thickness effect; 0 = the riser's")
+    mean_stress: str = setting("none", unit="", choices=MEAN_STRESS,
+                               description="none (welded) or dnv_base_material (DNV-RP-C203 2.5)")
+    design_fatigue_factor: float = setting(
+        10.0, unit="-", minimum=1.0,
+        description="DFF: allowed damage 1/DFF over the life (DNV-ST-F201 Table 5-9: high class)")
+    sample_period_s: float = setting(0.1, unit="s", minimum=0.0, exclusive_minimum=True,
+                                     description="hot-spot stress sampled this often (whole steps)")
+    count_period_s: float = setting(60.0, unit="s", minimum=0.0, exclusive_minimum=True,
+                                    description="data time between rainflow counts and riser/fatigue "
+                                    "(the count is the stage's main cost: bench/bench_fatigue.py)")
+    commit_interval_s: float = setting(60.0, unit="s", minimum=0.0, exclusive_minimum=True,
+                                       description="data time between durable commits (lost at "
+                                       "most on SIGKILL)")
+    rate_window_s: float = setting(600.0, unit="s", minimum=0.0, exclusive_minimum=True,
+                                   description="window of the damage rate")
+    store_path: str = setting(":memory:", unit="",
+                              description="SQLite store (file or directory); '' = "
+                              "$XDG_STATE_HOME/riser_monitor (the shipped monitor.yaml); "
+                              ":memory: = not kept")
 
     def __post_init__(self):
-        if self.sn_curve not in curve_names():
-            raise ValueError(f"sn_curve must be one of {curve_names()}, got {self.sn_curve!r}")
-        if self.mean_stress not in MEAN_STRESS:
-            raise ValueError(f"mean_stress must be one of {MEAN_STRESS}, got {self.mean_stress!r}")
-        for name in ("scf", "design_fatigue_factor", "sample_period_s", "count_period_s",
-                     "commit_interval_s", "rate_window_s"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
-                raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
-        if not (isinstance(self.thickness_m, (int, float)) and math.isfinite(self.thickness_m)
-                and self.thickness_m >= 0):
-            raise ValueError(f"thickness_m must be a finite number >= 0, got {self.thickness_m!r}")
-        if self.design_fatigue_factor < 1.0:
-            raise ValueError(f"design_fatigue_factor must be >= 1, got {self.design_fatigue_factor!r}")
+        validate_fields(self)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -182,13 +183,11 @@ class FatigueCounter:
         t_last = self._buf_t[-1]
         self._counted_stamps = self._buf_t
         self._buf_t, self._buf_y = [], []
-        cycles = self.rainflow.push(y)
-        sizes = np.array([len(c) for c in cycles])
+        start, end, sizes = self.rainflow.push_flat(y)
         closed = int(sizes.sum())
         if closed:
-            cyc = np.concatenate([c for c in cycles if len(c)])
             which = np.repeat(np.arange(self.hotspots), sizes)
-            rng = self.effective_ranges_pa(cyc[:, 0], cyc[:, 1])
+            rng = self.effective_ranges_pa(start, end)
             self.damage += self._per_hotspot_damage(which, rng, 1.0)
             self.cycles += sizes
             nb = HISTOGRAM_EDGES_PA.size
@@ -231,16 +230,10 @@ class FatigueCounter:
     def total_damage(self) -> np.ndarray:
         """Closed cycles plus the residue as half cycles, per hot spot [-]."""
         if self._residue_damage is None:
-            res = [self.rainflow.closed_residue(j) for j in range(self.hotspots)]
-            sizes = np.array([max(r.size - 1, 0) for r in res])
-            if sizes.sum():
-                a = np.concatenate([r[:-1] for r in res if r.size > 1])
-                b = np.concatenate([r[1:] for r in res if r.size > 1])
-                which = np.repeat(np.arange(self.hotspots), sizes)
-                self._residue_damage = self._per_hotspot_damage(
-                    which, self.effective_ranges_pa(a, b), 0.5)
-            else:
-                self._residue_damage = np.zeros(self.hotspots)
+            a, b, sizes = self.rainflow.closed_residue_pairs()
+            which = np.repeat(np.arange(self.hotspots), sizes)
+            self._residue_damage = self._per_hotspot_damage(
+                which, self.effective_ranges_pa(a, b), 0.5)
         return self.damage + self._residue_damage
 
     def damage_rate_per_year(self) -> np.ndarray:
@@ -254,10 +247,11 @@ class FatigueCounter:
 
 
 class FatigueStage:
-    """Hot-spot stresses of a RiserSimulator sampled through its observer hook, counted.
+    """Hot-spot stresses of a RiserSimulator recorded inside its kernel, counted.
 
-    ``observer(t0_data_s)`` returns the callable to hand to ``RiserSimulator.advance``;
-    ``after_advance()`` counts / commits when due and returns a :class:`FatigueSummary` when
+    The chain advances the simulator with ``advance_recorded(duration, heave,
+    probe_depths_m, record_every_s=sample_period_s)`` and hands the record to
+    ``take_record(t0_data_s, rec)``; ``after_advance()`` counts / commits when due and returns a :class:`FatigueSummary` when
     a count happened.
     """
 
@@ -297,16 +291,18 @@ class FatigueStage:
         self._gd = avg @ np.asarray(disc.ss_d, dtype=float)
         self._g = np.ascontiguousarray(avg @ np.asarray(disc.ss_c, dtype=float)) \
             if disc.n_axial_states else None
+        self._dz = disc.dz_m
         self._dz2 = disc.dz_m**2
         inner = (self.station_index > 0) & (self.station_index < S)
         self._inner = inner
         ii = self.station_index[inner]
-        # nodes the observer copies: each inner station and its two neighbours (w'' stencil)
+        # nodes recorded: each inner station and its two neighbours (w'' stencil)
         self._nodes = np.concatenate((ii - 1, ii, ii + 1))
-        self._raw_t: list = []            # raw samples (stamp, w at _nodes, h, x), turned into
-        self._raw_w: list = []            # stresses once per count (numpy on whole blocks)
-        self._raw_h: list = []
-        self._raw_x: list = []
+        # raw samples (stamp, w at _nodes, h, x) in preallocated rows, turned into stresses once
+        # per count (numpy on whole blocks); grown by doubling when a count period is longer
+        self._n_raw = 0
+        self._alloc_raw(int(config.count_period_s / config.sample_period_s) + 64,
+                        disc.n_axial_states)
         self._next_count_s = -math.inf
         self.latest: FatigueSummary | None = None
 
@@ -334,26 +330,48 @@ class FatigueStage:
         return self.stress_from_raw(sim.deflection_m[self._nodes][None, :], [sim.heave_m],
                                     sim.axial_state[None, :])[0]
 
-    def observer(self, t0_data_s: float):
-        """The callable for ``RiserSimulator.advance(observer=...)``: copies the raw state only
-        (w at the stencil nodes, heave, axial state); stresses are formed per count."""
-        nodes, rt, rw, rh, rx = self._nodes, self._raw_t, self._raw_w, self._raw_h, self._raw_x
+    def _alloc_raw(self, rows: int, n_axial: int) -> None:
+        old = (self._raw_t, self._raw_w, self._raw_h, self._raw_x) if self._n_raw else None
+        self._raw_t = np.empty(rows)
+        self._raw_w = np.empty((rows, self._nodes.size))
+        self._raw_h = np.empty(rows)
+        self._raw_x = np.empty((rows, n_axial))
+        if old is not None:
+            k = self._n_raw
+            for new, prev in zip((self._raw_t, self._raw_w, self._raw_h, self._raw_x), old):
+                new[:k] = prev[:k]
 
-        def observe(sim):
-            rt.append(t0_data_s + sim.time_s)
-            rw.append(sim.deflection_m[nodes])
-            rh.append(sim.heave_m)
-            rx.append(sim.axial_state.copy())
-        return observe
+    @property
+    def probe_depths_m(self) -> np.ndarray:
+        """Depths of the stencil nodes to record (``RiserSimulator.advance_recorded``) [m]."""
+        return self._nodes * self._dz
+
+    def take_record(self, t0_data_s: float, rec: dict) -> None:
+        """Keep the samples of one ``advance_recorded(probe_depths_m, record_every_s=
+        sample_period_s)`` call (w at the stencil nodes, heave, axial state, recorded inside
+        the compiled kernel: no Python per sample); stresses are formed per count."""
+        k = rec["time_s"].size
+        if not k:
+            return
+        if not np.array_equal(rec["probe_nodes"], self._nodes):
+            raise ValueError("record's probe nodes are not the fatigue stencil nodes")
+        i = self._n_raw
+        if i + k > self._raw_t.size:
+            self._alloc_raw(2 * (i + k), self._raw_x.shape[1])
+        self._raw_t[i:i + k] = t0_data_s + rec["time_s"]
+        self._raw_w[i:i + k] = rec["deflection_m"]
+        self._raw_h[i:i + k] = rec["heave_m"]
+        self._raw_x[i:i + k] = rec["axial_state"]
+        self._n_raw = i + k
 
     def flush_raw(self) -> None:
         """Turn the raw samples into hot-spot stresses and hand them to the counter."""
-        if not self._raw_t:
+        k = self._n_raw
+        if not k:
             return
-        stress = self.stress_from_raw(np.vstack(self._raw_w), self._raw_h, np.vstack(self._raw_x))
-        self.counter.push_block(self._raw_t, stress)
-        for buf in (self._raw_t, self._raw_w, self._raw_h, self._raw_x):
-            buf.clear()
+        stress = self.stress_from_raw(self._raw_w[:k], self._raw_h[:k], self._raw_x[:k])
+        self.counter.push_block(self._raw_t[:k], stress)
+        self._n_raw = 0
 
     def after_advance(self, now_s: float) -> FatigueSummary | None:
         if not now_s >= self._next_count_s:
