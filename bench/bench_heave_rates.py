@@ -87,7 +87,7 @@ def bench_rate(rate_hz: float, duration_s: float, profile: str = "") -> dict:
     n_sent = 0
     try:
         t_wait = time.monotonic()
-        while pub.get_subscription_count() < 2:
+        while pub.get_subscription_count() < 1:      # the estimator (the simulator takes its screened samples)
             if proc.poll() is not None:
                 raise RuntimeError("monitor exited: " + proc.stderr.read()[-2000:])
             if time.monotonic() - t_wait > 180:
