@@ -1,0 +1,612 @@
+"""Sea-state estimation from the screened heave record, heave classification, verdict basis.
+
+Oceanographic practice (DNV-RP-C205 section 3.5; IAHR list of sea-state parameters): a sea
+state is judged on a standard record (``record_s``, default 1200 s = 20 min), long enough
+that the estimate of H_s is within a few per cent, short enough that the sea is stationary.
+Over the newest ``record_s`` of accepted samples (``monitor/heave.py`` screens them):
+
+* the record is linearly resampled at its median spacing (bridging only spacings shorter
+  than the gap threshold); the Welch estimate ``S(omega)`` [m^2 s/rad] averages Hann-windowed
+  periodograms of segments of ``segment_s`` (default 200 s: resolution 2 pi / 200 = 0.031
+  rad/s) overlapping by ``overlap`` (1/2); a segment that contains a gap is left out (the
+  figures say how many segments were used);
+* ``m_n = sum omega^n S d omega`` over ``[min_frequency_rad_s, max_frequency_rad_s]``;
+  ``H_s = 4 sqrt(m0)``; ``T_z = 2 pi sqrt(m0 / m2)``; ``T_p = 2 pi / omega_p`` with
+  ``omega_p`` the peak of S refined by a parabola through ``ln S`` at the peak bin and its
+  neighbours (a Gaussian peak is exact); spectral bandwidth ``q = sqrt(1 - m1^2/(m0 m2))``
+  (Vanmarcke; ``nu = q / sqrt(1 - q^2)`` of Longuet-Higgins 1975); Goda's peakedness
+  ``Q_p = 2 int omega S^2 d omega / m0^2``; the mean heave;
+* confidence interval of H_s: the variance estimate of a Gaussian record of length T has
+  ``dof = 2 T m0^2 / int S^2 d omega`` equivalent degrees of freedom (one-sided S per rad/s:
+  ``var(m0_hat) = 2 pi int S^2 d omega / T``), the integral corrected for the bias of a Welch
+  estimate with ``nu_w`` degrees of freedom per bin (``E[S_hat^2] = S^2 (1 + 2 / nu_w)``);
+  ``m0 dof / chi2_{dof}`` gives the interval, and ``H_s`` its square root.
+  ``nu_w = 2 K / (1 + 2 sum_{j<K} (1 - j/K) rho_j^2)`` for K segments (Percival & Walden
+  eq. 292b; Hann at 1/2 overlap: rho_1 = 0.167).
+
+Classification (the choice of heave point, replacing a per-window variance rule):
+
+* ``HARMONIC`` (a test rig, a single line: the paper's maps apply as they are): the trend
+  window's sine fit (``HeaveEstimate.harmonic_fraction``, R^2 over ``window_s`` = 200 s)
+  explained at least ``harmonic_min_share`` (0.9) of its variance at every valid update of the
+  last ``harmonic_hold_s`` (30 s); or the record's strongest periodogram line (Hann main lobe,
+  +-2 bins of 2 pi / T) carries at least ``harmonic_min_line_share`` (0.9) of the record's
+  variance while that R^2 is at least ``harmonic_line_min_share`` (0.5): a sine whose
+  amplitude ramps (the build-up scenario) stays one line although a constant-amplitude fit
+  explains less.  A random sea's 200-s fit carries ~0.2-0.6 (0.83 the most seen in two hours
+  of a gamma = 7 swell) and over 20 min its strongest line < 0.4; a rig sine ~0.98-1.  In the
+  first minutes a short random record can look like one line, as it did before (the 50 %
+  rule); a harmonic whose frequency ramps is judged as a random sea during the ramp.
+* else ``NARROW_BAND`` when ``q <= narrow_max_bandwidth`` (0.3) and the smoothed spectrum
+  has one peak (no second local maximum above ``secondary_peak_ratio`` (0.3) of the main
+  one, separated by a dip below half the smaller), else ``BROAD_BAND`` (broad or
+  multi-modal: swell plus wind sea).
+
+Verdict basis (what the random-sea verdict rests on, so it does not flicker with wave groups):
+the first estimate over a full standard record becomes the REFERENCE; it is replaced only
+when a newer full-record estimate disagrees beyond the confidence intervals (the two H_s
+intervals do not overlap, or T_p differs by more than ``tp_change_fraction``), or when the
+class changes between harmonic and random.  Before the first full record the newest estimate
+is the basis, marked PROVISIONAL.  A sea state that changes mid-record is seen by the trend
+window first: when the trend window's H_s interval does not overlap the record's, the
+estimate says ``changing`` and the basis becomes the MORE SEVERE of the two, provisional.
+
+Everything is on data time and deterministic.
+"""
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from scipy.fft import next_fast_len
+from scipy.special import chdtri
+
+from ..physics.model.extremes import (DEFAULT_HORIZON_S, TroughExtremes, simulated_extremes,
+                                      trough_extremes)
+
+#: DNV-RP-C205 / common practice: a sea state is stationary over 20 min to 3 h; 20 min is the
+#: standard wave-buoy record.
+DEFAULT_RECORD_S = 1200.0
+
+
+class HeaveClass(enum.IntEnum):
+    """What the heave record is (riser_msgs/SeaState CLASS_* constants)."""
+
+    UNKNOWN = 0
+    HARMONIC = 1
+    NARROW_BAND = 2
+    BROAD_BAND = 3
+
+    @property
+    def label(self) -> str:
+        return self.name.lower()
+
+
+@dataclass(frozen=True, kw_only=True)
+class SeaStateConfig:
+    """Settings of the sea-state estimator (SI units)."""
+
+    record_s: float = DEFAULT_RECORD_S     # [s] standard record the verdict rests on
+    segment_s: float = 200.0               # [s] Welch segment length
+    overlap: float = 0.5                   # [-] Welch segment overlap fraction, in [0, 0.9]
+    min_record_s: float = 60.0             # [s] shortest record estimated at all (provisional)
+    min_frequency_rad_s: float = 0.05      # [rad/s] band of the spectral moments
+    max_frequency_rad_s: float = 3.0       # [rad/s]
+    confidence: float = 0.95               # [-] level of the H_s interval
+    gap_s: float = 1.5                     # [s] a spacing longer than this is a gap
+    harmonic_min_share: float = 0.9        # [-] trend-window R^2 needed for HARMONIC ...
+    harmonic_hold_s: float = 30.0          # [s] ... at every update of this last span,
+    harmonic_min_line_share: float = 0.9   # [-] or the record's strongest line carries this ...
+    harmonic_line_min_share: float = 0.5   # [-] ... and the trend R^2 is at least this
+    narrow_max_bandwidth: float = 0.3      # [-] q at most this: narrow-band
+    secondary_peak_ratio: float = 0.3      # [-] a second peak above this share: multi-modal
+    tp_change_fraction: float = 0.15       # [-] relative T_p change that replaces the reference
+    horizon_s: float = DEFAULT_HORIZON_S   # [s] T of the extreme statistics
+    simulate_extremes: bool = True         # [-] count P by simulation for each new reference
+    realizations: int = 1000               # [-] simulated records per reference
+    seed: int = 0                          # [-] seed of the simulation
+
+    def __post_init__(self):
+        for name in ("record_s", "segment_s", "min_record_s", "min_frequency_rad_s",
+                     "max_frequency_rad_s", "gap_s", "horizon_s", "tp_change_fraction"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) \
+                    or v <= 0:
+                raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
+        if not 0.0 <= self.overlap <= 0.9:
+            raise ValueError(f"overlap must lie in [0, 0.9], got {self.overlap!r}")
+        if self.max_frequency_rad_s <= self.min_frequency_rad_s:
+            raise ValueError("max_frequency_rad_s must exceed min_frequency_rad_s")
+        if self.segment_s > self.record_s:
+            raise ValueError(f"segment_s ({self.segment_s}) must not exceed record_s "
+                             f"({self.record_s})")
+        if self.min_record_s > self.record_s:
+            raise ValueError("min_record_s must not exceed record_s")
+        if not (math.isfinite(self.harmonic_hold_s) and self.harmonic_hold_s >= 0):
+            raise ValueError(f"harmonic_hold_s must be a finite number >= 0, got "
+                             f"{self.harmonic_hold_s!r}")
+        for name in ("confidence", "harmonic_min_share", "harmonic_min_line_share",
+                     "harmonic_line_min_share",
+                     "narrow_max_bandwidth", "secondary_peak_ratio"):
+            v = getattr(self, name)
+            if not 0.0 < v < 1.0:
+                raise ValueError(f"{name} must lie in (0, 1), got {v!r}")
+        if not isinstance(self.realizations, int) or self.realizations < 100:
+            raise ValueError(f"realizations must be an integer >= 100, got {self.realizations!r}")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Spectrum:
+    """A one-sided heave spectrum estimate over the band [rad/s, m^2 s/rad]."""
+
+    omega_rad_s: np.ndarray = field(repr=False)
+    density_m2_s_rad: np.ndarray = field(repr=False)
+    segments: int                      # [-] Welch segments averaged
+    segments_skipped: int              # [-] segments left out for a gap
+    dof_per_bin: float                 # [-] nu_w
+
+
+@dataclass(frozen=True, kw_only=True)
+class SeaState:
+    """One sea-state estimate and the basis of the random-sea verdict (NaN = unknown).
+
+    Mirrors riser_msgs/SeaState.
+    """
+
+    stamp_s: float                     # [s] newest sample used
+    record_s: float                    # [s] span of the record used
+    standard_record_s: float           # [s] configured standard record
+    provisional: bool                  # record shorter than the standard record
+    sample_count: int                  # [-] accepted samples in the record
+    rejected_count: int                # [-] samples rejected in the record's time span
+    coverage: float                    # [-] data-covered fraction of the record span
+    sample_rate_hz: float              # [Hz] median
+    segment_s: float                   # [s]
+    overlap: float                     # [-]
+    segments: int                      # [-] Welch segments used
+    segments_skipped: int              # [-] left out for gaps
+    dof: float                         # [-] equivalent degrees of freedom of m0
+    mean_m: float                      # [m]
+    hs_m: float                        # [m] 4 sqrt(m0)
+    hs_lower_m: float                  # [m] confidence interval of H_s
+    hs_upper_m: float                  # [m]
+    tp_s: float                        # [s]
+    peak_frequency_rad_s: float        # [rad/s] 2 pi / T_p
+    tz_s: float                        # [s] 2 pi sqrt(m0 / m2)
+    bandwidth_q: float                 # [-] sqrt(1 - m1^2 / (m0 m2))
+    peakedness_qp: float               # [-] Goda
+    m0_m2: float                       # [m^2]
+    m1_m2_rad_s: float                 # [m^2 rad/s]
+    m2_m2_rad2_s2: float               # [m^2 (rad/s)^2]
+    heave_class: HeaveClass
+    harmonic_share: float              # [-] trend-window sine-fit R^2, least over the hold (evidence)
+    line_share: float                  # [-] record variance in its strongest line (evidence)
+    secondary_peak: float              # [-] second peak / main peak of S (0 = single peak)
+    trend_hs_m: float                  # [m] H_s of the trend window (4 std)
+    changing: bool                     # trend window disagrees with the record beyond the CIs
+    valid: bool
+    reason: str                        # why not valid / what the basis is
+    # ---- the basis of the verdict (reference sea state) and its extremes ----------------
+    basis_stamp_s: float = math.nan    # [s] when the basis was estimated
+    basis_provisional: bool = True
+    basis_hs_m: float = math.nan       # [m]
+    basis_tp_s: float = math.nan       # [s]
+    basis_class: HeaveClass = HeaveClass.UNKNOWN
+    extremes: TroughExtremes | None = None
+    #: where the stability probabilities come from: "static_criterion" (extremes of the
+    #: set-down against a_cr + harmonic-equivalent Floquet point for narrow-band seas) until
+    #: random-heave response maps (issue 11) provide them, then their name
+    probability_source: str = "static_criterion"
+    spectrum: Spectrum | None = field(default=None, repr=False)
+
+    @property
+    def significant_amplitude_m(self) -> float:
+        """H_s / 2 of the basis: the amplitude of the harmonic-equivalent heave point [m]."""
+        return 0.5 * self.basis_hs_m
+
+    @property
+    def basis_peak_frequency_rad_s(self) -> float:
+        return 2.0 * math.pi / self.basis_tp_s if self.basis_tp_s > 0 else math.nan
+
+    def message_fields(self, confidence: float = 0.95) -> dict:
+        """The riser_msgs/SeaState fields (all but the header) as plain Python values."""
+        e = self.extremes
+        nan = math.nan
+        d = {name: float(getattr(self, name)) for name in _MSG_FLOATS}
+        d.update(provisional=bool(self.provisional), sample_count=int(self.sample_count),
+                 rejected_count=int(self.rejected_count), segments=int(self.segments),
+                 segments_skipped=int(self.segments_skipped), confidence=float(confidence),
+                 heave_class=int(self.heave_class), basis_class=int(self.basis_class),
+                 changing=bool(self.changing), valid=bool(self.valid), reason=self.reason,
+                 basis_provisional=bool(self.basis_provisional),
+                 probability_source=self.probability_source,
+                 horizon_s=e.horizon_s if e else nan,
+                 critical_set_down_m=e.critical_set_down_m if e else nan,
+                 exceedance_probability=e.probability_in_horizon if e else nan,
+                 exceedance_probability_lower=e.probability_lower if e else nan,
+                 exceedance_probability_upper=e.probability_upper if e else nan,
+                 exceedances_per_hour=e.exceedances_per_hour if e else nan,
+                 most_probable_max_trough_m=e.most_probable_max_trough_m if e else nan,
+                 extremes_method=e.method if e else "",
+                 realizations=int(e.realizations) if e else 0,
+                 frequency_rad_s=[], density_m2_s_rad=[])
+        if self.spectrum is not None and self.spectrum.density_m2_s_rad.size:
+            # the bins that carry the spectrum: from the first to the last above 1e-4 of the peak
+            sp = np.asarray(self.spectrum.density_m2_s_rad, dtype=float)
+            live = np.nonzero(sp >= 1e-4 * sp.max())[0]
+            sl = slice(int(live[0]), int(live[-1]) + 1) if live.size else slice(0, 0)
+            d["frequency_rad_s"] = np.asarray(self.spectrum.omega_rad_s, dtype=float)[sl].tolist()
+            d["density_m2_s_rad"] = sp[sl].tolist()
+        return d
+
+
+#: float fields of riser_msgs/SeaState named as in SeaState
+_MSG_FLOATS = ("record_s", "standard_record_s", "coverage", "sample_rate_hz", "segment_s",
+               "overlap", "dof", "mean_m", "hs_m", "hs_lower_m", "hs_upper_m", "tp_s",
+               "peak_frequency_rad_s", "tz_s", "bandwidth_q", "peakedness_qp", "harmonic_share",
+               "line_share", "secondary_peak", "trend_hs_m", "basis_stamp_s", "basis_hs_m",
+               "basis_tp_s")
+
+
+# ---------------------------------------------------------------------------------------
+# spectral estimate
+# ---------------------------------------------------------------------------------------
+def _overlap_correlation(win: np.ndarray, shift: int) -> float:
+    """rho of two windows ``shift`` samples apart (Percival & Walden eq. 292c)."""
+    if shift >= win.size:
+        return 0.0
+    num = float(win[:-shift] @ win[shift:]) if shift > 0 else float(win @ win)
+    return (num / float(win @ win)) ** 2
+
+
+def welch_dof(win: np.ndarray, step: int, segments: int) -> float:
+    """Equivalent degrees of freedom per bin of a Welch average (Percival & Walden 292b)."""
+    k = segments
+    s = sum((1.0 - j / k) * _overlap_correlation(win, j * step) for j in range(1, k))
+    return 2.0 * k / (1.0 + 2.0 * s)
+
+
+def uniform_record(tr: np.ndarray, h: np.ndarray, dt: float):
+    """The record linearly resampled at spacing ``dt``, ending at its newest sample."""
+    span = float(tr[-1] - tr[0])
+    n_u = int(math.floor(span / dt + 1e-9)) + 1
+    tu = tr[-1] - dt * np.arange(n_u - 1, -1, -1)
+    return tu, np.interp(tu, tr, h)
+
+
+def welch_spectrum(tr: np.ndarray, tu: np.ndarray, hu: np.ndarray, cfg: SeaStateConfig,
+                   dt: float, gap_threshold: float):
+    """Welch estimate of the uniform record ``(tu, hu)`` of the raw stamps ``tr``.
+
+    Returns ``(Spectrum, mean, segments skipped)``; ``Spectrum`` is None when no segment is
+    free of gaps.
+    """
+    n_u = hu.size
+    mean = float(hu.mean())
+    nseg = min(n_u, max(8, int(round(cfg.segment_s / dt))))
+    step = max(1, int(round(nseg * (1.0 - cfg.overlap))))
+    starts = np.arange(n_u - nseg, -1, -step)[::-1]        # newest segment ends at the newest sample
+    # gap positions on the uniform grid: a segment containing one is skipped
+    gaps = np.nonzero(np.diff(tr) > gap_threshold)[0]
+    if gaps.size:
+        gap_idx = np.searchsorted(tu, tr[gaps]), np.searchsorted(tu, tr[gaps + 1])
+        ok = np.ones(starts.size, bool)
+        for a, b in zip(*gap_idx):
+            ok &= ~((starts < b) & (starts + nseg > a))
+        skipped = int((~ok).sum())
+        starts = starts[ok]
+    else:
+        skipped = 0
+    if starts.size == 0:
+        return None, mean, skipped
+    win = np.hanning(nseg)
+    idx = starts[:, None] + np.arange(nseg)[None, :]
+    seg = hu[idx]
+    seg = seg - seg.mean(axis=1, keepdims=True)
+    spec = np.abs(np.fft.rfft(seg * win, axis=1)) ** 2
+    pxx = spec.mean(axis=0)
+    # one-sided density per rad/s: 2 |X|^2 dt / (2 pi sum w^2)
+    dens = pxx * (2.0 * dt / (2.0 * math.pi * float(win @ win)))
+    dens[0] *= 0.5
+    omega = 2.0 * math.pi * np.fft.rfftfreq(nseg, dt)
+    band = (omega >= cfg.min_frequency_rad_s) & (omega <= min(cfg.max_frequency_rad_s,
+                                                               0.95 * math.pi / dt))
+    dof = welch_dof(win, step, starts.size)
+    return (Spectrum(omega_rad_s=omega[band], density_m2_s_rad=dens[band],
+                     segments=int(starts.size), segments_skipped=skipped, dof_per_bin=dof),
+            mean, skipped)
+
+
+def _peak(omega: np.ndarray, s: np.ndarray) -> float:
+    """Peak frequency with a parabola through ln S at the peak bin and its neighbours."""
+    k = int(np.argmax(s))
+    if 0 < k < s.size - 1 and np.all(s[k - 1:k + 2] > 0):
+        y0, y1, y2 = np.log(s[k - 1:k + 2])
+        den = y0 - 2.0 * y1 + y2
+        if den < 0:
+            off = float(np.clip(0.5 * (y0 - y2) / den, -0.5, 0.5))
+            return float(omega[k] + off * (omega[1] - omega[0]))
+    return float(omega[k])
+
+
+def secondary_peak_ratio(s: np.ndarray) -> float:
+    """Largest secondary peak / main peak of S (3-bin smoothed), 0 for a single peak.
+
+    A secondary peak counts when the spectrum dips between it and the main peak below half of
+    the smaller of the two (a real second sea, not a ripple on one).
+    """
+    if s.size < 5:
+        return 0.0
+    sm = np.convolve(s, np.ones(3) / 3.0, mode="same")
+    k = int(np.argmax(sm))
+    peaks = np.nonzero((sm[1:-1] > sm[:-2]) & (sm[1:-1] >= sm[2:]))[0] + 1
+    best = 0.0
+    for p in peaks:
+        if p == k:
+            continue
+        lo, hi = (p, k) if p < k else (k, p)
+        dip = float(sm[lo:hi + 1].min())
+        if dip < 0.5 * sm[p]:
+            best = max(best, float(sm[p] / sm[k]))
+    return best
+
+
+def line_share(hu: np.ndarray, dt: float, cfg: SeaStateConfig) -> float:
+    """Share of the record's variance (in the band) in its strongest periodogram line.
+
+    Hann-windowed periodogram of the whole uniform record ``hu`` (zero-padded to a fast FFT
+    length, at most 1 % longer): the main lobe of a sine spans +-2 bins of 2 pi / T.
+    """
+    n = hu.size
+    x = hu - hu.mean()
+    nfft = next_fast_len(n, real=True)
+    p = np.abs(np.fft.rfft(x * np.hanning(n), nfft)) ** 2
+    om = 2.0 * math.pi * np.fft.rfftfreq(nfft, dt)
+    band = (om >= cfg.min_frequency_rad_s) & (om <= cfg.max_frequency_rad_s)
+    p = p[band]
+    total = float(p.sum())
+    if p.size < 5 or total <= 0:
+        return math.nan
+    k = int(np.argmax(p))
+    return float(p[max(0, k - 2):k + 3].sum() / total)
+
+
+def hs_interval(m0: float, dof: float, confidence: float) -> tuple[float, float]:
+    """Chi-square interval of H_s = 4 sqrt(m0) for ``dof`` degrees of freedom [m]."""
+    if not (m0 > 0 and dof > 0):
+        return math.nan, math.nan
+    a = 1.0 - confidence
+    lo = dof * m0 / float(chdtri(dof, a / 2))          # chi2 quantile 1 - a/2
+    hi = dof * m0 / float(chdtri(dof, 1.0 - a / 2))    # chi2 quantile a/2
+    return 4.0 * math.sqrt(lo), 4.0 * math.sqrt(hi)
+
+
+def estimate_sea_state(t: np.ndarray, h: np.ndarray, cfg: SeaStateConfig, *,
+                       harmonic_share: float = math.nan, trend_std_m: float = math.nan,
+                       trend_record_s: float = math.nan, rejected_count: int = 0) -> SeaState:
+    """Sea state of the accepted, strictly increasing samples ``(t, h)`` (module docstring)."""
+    n = t.size
+    stamp = float(t[-1]) if n else math.nan
+    nan = math.nan
+
+    def invalid(reason, **kw):
+        d = dict(stamp_s=stamp, record_s=float(t[-1] - t[0]) if n > 1 else 0.0,
+                 standard_record_s=cfg.record_s, provisional=True, sample_count=n,
+                 rejected_count=rejected_count, coverage=0.0, sample_rate_hz=nan,
+                 segment_s=cfg.segment_s, overlap=cfg.overlap, segments=0, segments_skipped=0,
+                 dof=nan, mean_m=nan, hs_m=nan, hs_lower_m=nan, hs_upper_m=nan, tp_s=nan,
+                 peak_frequency_rad_s=nan, tz_s=nan, bandwidth_q=nan, peakedness_qp=nan,
+                 m0_m2=nan, m1_m2_rad_s=nan, m2_m2_rad2_s2=nan, heave_class=HeaveClass.UNKNOWN,
+                 harmonic_share=harmonic_share, line_share=nan, secondary_peak=nan,
+                 trend_hs_m=4.0 * trend_std_m, changing=False, valid=False, reason=reason)
+        d.update(kw)
+        return SeaState(**d)
+
+    if n < 16:
+        return invalid(f"{n} samples in the record")
+    tr = t - t[-1]
+    span = float(-tr[0])
+    if span < cfg.min_record_s:
+        return invalid(f"record {span:.0f} s < {cfg.min_record_s:.0f} s")
+    d = np.diff(tr[-min(n, 2049):])
+    dt = float(np.median(d))
+    rate = 1.0 / dt
+    gap_threshold = max(cfg.gap_s, 5.0 * dt)
+    alld = np.diff(tr)
+    covered = span - float(alld[alld > gap_threshold].sum())
+    coverage = float(np.clip(covered / min(cfg.record_s, max(span, 1e-9)), 0.0, 1.0))
+    tu, hu = uniform_record(tr, h, dt)
+    spec, mean, skipped = welch_spectrum(tr, tu, hu, cfg, dt, gap_threshold)
+    if spec is None:
+        return invalid(f"every Welch segment holds a gap ({skipped} skipped)",
+                       segments_skipped=skipped, coverage=coverage, sample_rate_hz=rate)
+    om, s = spec.omega_rad_s, spec.density_m2_s_rad
+    if om.size < 5:
+        return invalid("sample rate too low for the frequency band", sample_rate_hz=rate)
+    d_om = float(om[1] - om[0])
+    m0 = float(s.sum() * d_om)
+    m1 = float((om * s).sum() * d_om)
+    m2 = float((om**2 * s).sum() * d_om)
+    if not m0 > 1e-10:                   # sigma below 10 um: nothing but rounding
+        return invalid("flat record (no variance in the band)", sample_rate_hz=rate,
+                       coverage=coverage)
+    s2 = float((s * s).sum() * d_om) / (1.0 + 2.0 / spec.dof_per_bin)
+    used_s = min(span, spec.segments * cfg.segment_s * (1.0 - cfg.overlap)
+                 + cfg.overlap * cfg.segment_s)
+    dof = 2.0 * used_s * m0 * m0 / (2.0 * math.pi * s2) if s2 > 0 else nan
+    dof = min(dof, 2.0 * spec.dof_per_bin * om.size)
+    hs = 4.0 * math.sqrt(m0)
+    lo, hi = hs_interval(m0, dof, cfg.confidence)
+    wp = _peak(om, s)
+    q = math.sqrt(max(0.0, 1.0 - m1 * m1 / (m0 * m2)))
+    qp = 2.0 * float((om * s * s).sum() * d_om) / (m0 * m0)
+    ls = line_share(hu, dt, cfg)
+    sec = secondary_peak_ratio(s)
+    if math.isfinite(harmonic_share) and (
+            harmonic_share >= cfg.harmonic_min_share
+            or (harmonic_share >= cfg.harmonic_line_min_share
+                and math.isfinite(ls) and ls >= cfg.harmonic_min_line_share)):
+        cls = HeaveClass.HARMONIC
+    elif q <= cfg.narrow_max_bandwidth and sec < cfg.secondary_peak_ratio:
+        cls = HeaveClass.NARROW_BAND
+    else:
+        cls = HeaveClass.BROAD_BAND
+    provisional = span < cfg.record_s * 0.999
+    # a change of sea state mid-record: the trend window's H_s outside the record's interval
+    # by more than both intervals (chi-square of the trend window with the same bandwidth)
+    trend_hs = 4.0 * trend_std_m
+    changing = False
+    if math.isfinite(trend_hs) and trend_hs > 0 and math.isfinite(trend_record_s) \
+            and not provisional and cls != HeaveClass.HARMONIC:
+        tdof = dof * min(1.0, trend_record_s / used_s)
+        tlo, thi = hs_interval(trend_hs**2 / 16.0, tdof, cfg.confidence)
+        changing = bool(tlo > hi or thi < lo)
+    return SeaState(
+        stamp_s=stamp, record_s=span, standard_record_s=cfg.record_s, provisional=provisional,
+        sample_count=n, rejected_count=rejected_count, coverage=coverage, sample_rate_hz=rate,
+        segment_s=min(cfg.segment_s, span), overlap=cfg.overlap, segments=spec.segments,
+        segments_skipped=spec.segments_skipped, dof=dof, mean_m=mean, hs_m=hs, hs_lower_m=lo,
+        hs_upper_m=hi, tp_s=2.0 * math.pi / wp, peak_frequency_rad_s=wp,
+        tz_s=2.0 * math.pi * math.sqrt(m0 / m2), bandwidth_q=q, peakedness_qp=qp, m0_m2=m0,
+        m1_m2_rad_s=m1, m2_m2_rad2_s2=m2, heave_class=cls, harmonic_share=harmonic_share,
+        line_share=ls, secondary_peak=sec, trend_hs_m=trend_hs, changing=changing,
+        valid=coverage >= 0.5, reason="" if coverage >= 0.5 else
+        f"coverage {coverage:.2f} < 0.50", spectrum=spec)
+
+
+# ---------------------------------------------------------------------------------------
+# the stage: record buffer, estimates, verdict basis
+# ---------------------------------------------------------------------------------------
+class _Ring:
+    """Accepted samples of the newest ``span_s`` (amortized O(1) append, array views)."""
+
+    def __init__(self, capacity: int = 1 << 14):
+        self._t = np.empty(capacity)
+        self._h = np.empty(capacity)
+        self._lo = 0
+        self._hi = 0
+
+    def append(self, t: float, h: float) -> None:
+        if self._hi == self._t.size:
+            n = self._hi - self._lo
+            if n > self._t.size // 2:                     # grow
+                self._t = np.concatenate((self._t[self._lo:self._hi], np.empty(self._t.size)))
+                self._h = np.concatenate((self._h[self._lo:self._hi], np.empty(self._h.size)))
+            else:                                         # compact
+                self._t[:n] = self._t[self._lo:self._hi]
+                self._h[:n] = self._h[self._lo:self._hi]
+            self._lo, self._hi = 0, n
+        self._t[self._hi] = t
+        self._h[self._hi] = h
+        self._hi += 1
+
+    def trim(self, start_s: float) -> None:
+        self._lo += int(np.searchsorted(self._t[self._lo:self._hi], start_s, side="left"))
+
+    def arrays(self):
+        return self._t[self._lo:self._hi], self._h[self._lo:self._hi]
+
+
+class SeaStateStage:
+    """Standard-record sea state every ``period_s`` of data time, with the verdict basis.
+
+    ``add_samples`` takes the samples the screening accepted; ``update(estimate)`` takes the
+    trend window's HeaveEstimate (its R^2, std and rejected counts are the trend evidence).
+    """
+
+    def __init__(self, config: SeaStateConfig, critical_set_down_m: float,
+                 period_s: float = 1.0):
+        self.config = config
+        self.critical_set_down_m = float(critical_set_down_m)
+        self.period_s = float(period_s)
+        self._ring = _Ring()
+        self._rejected: list = []          # (stamp, rejected_total) per update, oldest first
+        self._r2: list = []                # (stamp, trend R^2) of the last harmonic_hold_s
+        self._basis: SeaState | None = None
+        self._basis_extremes: TroughExtremes | None = None
+        self.latest: SeaState | None = None
+        self.basis_changes = 0
+
+    def add_samples(self, samples) -> None:
+        for t, h in samples:
+            self._ring.append(t, h)
+
+    def update(self, est) -> SeaState:
+        """A new sea-state estimate at the trend estimate ``est`` (a HeaveEstimate)."""
+        cfg = self.config
+        stamp = est.stamp_s
+        if math.isfinite(stamp):
+            self._ring.trim(stamp - cfg.record_s)
+        t, h = self._ring.arrays()
+        self._rejected.append((stamp, est.rejected_total))
+        while len(self._rejected) > 1 and self._rejected[1][0] <= stamp - cfg.record_s:
+            self._rejected.pop(0)
+        rejected = est.rejected_total - self._rejected[0][1] if self._rejected else 0
+        self._r2.append((stamp, est.harmonic_fraction if est.valid else math.nan))
+        while len(self._r2) > 1 and self._r2[1][0] <= stamp - cfg.harmonic_hold_s:
+            self._r2.pop(0)
+        held = [r for s_, r in self._r2 if s_ >= stamp - cfg.harmonic_hold_s and math.isfinite(r)]
+        r2 = min(held) if held else math.nan          # over the valid trend estimates held
+        ss = estimate_sea_state(
+            t, h, cfg, harmonic_share=r2,
+            trend_std_m=0.5 * est.significant_amplitude_m, trend_record_s=est.window_s,
+            rejected_count=int(rejected))
+        ss = self._with_basis(ss)
+        self.latest = ss
+        return ss
+
+    # ---- verdict basis -----------------------------------------------------------------
+    def _disagrees(self, ref: SeaState, new: SeaState) -> bool:
+        if (ref.heave_class == HeaveClass.HARMONIC) != (new.heave_class == HeaveClass.HARMONIC):
+            return True
+        if new.hs_lower_m > ref.hs_upper_m or new.hs_upper_m < ref.hs_lower_m:
+            return True
+        return abs(new.tp_s - ref.tp_s) > self.config.tp_change_fraction * ref.tp_s
+
+    def _extremes(self, ss: SeaState, simulate: bool) -> TroughExtremes:
+        cfg = self.config
+        if simulate and cfg.simulate_extremes and ss.spectrum is not None \
+                and ss.heave_class in (HeaveClass.NARROW_BAND, HeaveClass.BROAD_BAND):
+            return simulated_extremes(ss.spectrum.omega_rad_s, ss.spectrum.density_m2_s_rad,
+                                      self.critical_set_down_m, cfg.horizon_s,
+                                      realizations=cfg.realizations, seed=cfg.seed)
+        return trough_extremes(ss.m0_m2, ss.m1_m2_rad_s, ss.m2_m2_rad2_s2,
+                               self.critical_set_down_m, cfg.horizon_s)
+
+    def _with_basis(self, ss: SeaState) -> SeaState:
+        if not ss.valid:
+            return ss
+        basis = self._basis
+        if ss.provisional:
+            basis, ext = ss, self._extremes(ss, simulate=False)
+            why = f"provisional: record {ss.record_s:.0f} s of {ss.standard_record_s:.0f} s"
+            self._basis = None
+        else:
+            if basis is None or self._disagrees(basis, ss):
+                self._basis = basis = ss
+                self._basis_extremes = self._extremes(ss, simulate=True)
+                self.basis_changes += 1
+            ext = self._basis_extremes
+            why = ""
+            if ss.changing:
+                # the trend window sees another sea: judge the more severe, provisionally
+                trend_m0 = (ss.trend_hs_m / 4.0) ** 2
+                if ss.trend_hs_m > basis.hs_m:
+                    scale = trend_m0 / basis.m0_m2
+                    ext = trough_extremes(trend_m0, basis.m1_m2_rad_s * scale,
+                                          basis.m2_m2_rad2_s2 * scale,
+                                          self.critical_set_down_m, self.config.horizon_s)
+                    why = (f"sea state changing: trend H_s {ss.trend_hs_m:.2f} m beyond the "
+                           f"record's [{ss.hs_lower_m:.2f}, {ss.hs_upper_m:.2f}] m; judged "
+                           "on the trend window, provisional")
+                    return replace(ss, reason=why, basis_stamp_s=ss.stamp_s,
+                                   basis_provisional=True, basis_hs_m=ss.trend_hs_m,
+                                   basis_tp_s=basis.tp_s, basis_class=basis.heave_class,
+                                   extremes=ext)
+                why = (f"sea state changing: trend H_s {ss.trend_hs_m:.2f} m below the "
+                       "record's interval; judged on the record")
+        return replace(ss, reason=why, basis_stamp_s=basis.stamp_s,
+                       basis_provisional=basis.provisional, basis_hs_m=basis.hs_m,
+                       basis_tp_s=basis.tp_s, basis_class=basis.heave_class, extremes=ext)
