@@ -474,6 +474,7 @@ class RiserSimulator:
         self._acc = np.zeros(S + 1)
         self._x = np.zeros(d.n_axial_states)
         self._heave_now = 0.0
+        self._probe_cache = (b"", _NO_PROBES)   # (depths bytes, nodes) of the last probes
         self._state = np.zeros(2)
         self._validity = False
         self._state[1] = self._slope2_now()
@@ -581,10 +582,15 @@ class RiserSimulator:
         _acceleration_nb(self._w, d.tension_half_n(self._x, float(h[0])), d.bend_coef, d.tens_coef,
                          self._acc)
         if len(probe_depths_m):
-            # nearest nodes (rint rounds half to even, as round() did), vectorised: the fatigue
-            # stage records ~300 stencil nodes per chunk
-            probes = np.clip(np.rint(np.asarray(probe_depths_m, dtype=float) / d.dz_m), 0,
-                             d.segments).astype(np.int64)
+            # nearest nodes (rint rounds half to even, as round() did), vectorised, and kept for
+            # the next call with the same depths: the fatigue stage records ~300 stencil nodes
+            # every chunk (the set-up cost ~50 us per call, ~10 % of a 1 s chunk)
+            depths = np.asarray(probe_depths_m, dtype=float)
+            key = depths.tobytes()
+            if self._probe_cache[0] != key:
+                self._probe_cache = (key, np.clip(np.rint(depths / d.dz_m), 0,
+                                                  d.segments).astype(np.int64))
+            probes = self._probe_cache[1]
         else:
             probes = _NO_PROBES
         nrec = n // record_every if record_every > 0 else 0
@@ -624,7 +630,7 @@ class RiserSimulator:
                     "deflection_m": rec[:, :npr], "velocity_m_s": rec[:, npr:], "td_bottom_n": tdb,
                     "profile_time_s": (t0 + dt * profile_every * np.arange(1, nprof + 1)
                                        if nprof else np.zeros(0)),
-                    "profiles_m": prof, "probe_nodes": probes, "dt_s": dt,
+                    "profiles_m": prof, "probe_nodes": probes.copy(), "dt_s": dt,
                     "heave_m": h[record_every * np.arange(1, nrec + 1)], "axial_state": xrec}
         return None
 
