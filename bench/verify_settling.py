@@ -7,7 +7,10 @@ in tongues of the three Fig. 2 dampings; the paper's Fig. 6 point) compare
 
     PYTHONPATH=riser_monitor .venv/bin/python bench/verify_settling.py [S]
 """
-import sys, time, json, numpy as np
+import sys
+import time
+import json
+import numpy as np
 sys.path.insert(0, str(__import__("pathlib").Path(__file__).resolve().parent.parent / "riser_monitor"))
 from riser_monitor.physics.nonlinear.equilibrium import dynamic_equilibrium, window_length_s
 from riser_monitor.physics.nonlinear import fdm
@@ -31,7 +34,9 @@ for a1, om, a in pts:
     sim = fdm.RiserSimulator(p, S)
     pk = []
     while sim.time_s < T:
-        sim.reset_peaks(); sim.advance(win, lambda tt: a*np.sin(om*tt)); pk.append(sim.peak_deflection_m)
+        sim.reset_peaks()
+        sim.advance(win, lambda tt: a*np.sin(om*tt))
+        pk.append(sim.peak_deflection_m)
     ref = max(pk[-3:])
     drift = (max(pk[-6:]) - min(pk[-6:])) / ref
     rel = r.max_deflection_m / ref - 1

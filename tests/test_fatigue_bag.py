@@ -27,7 +27,7 @@ def test_offline_analysis_writes_riser_fatigue_and_its_own_store(tmp_path):
     bag.write_bytes(data[: len(data) // 3])
     out = tmp_path / "stable_out.mcap"
     cfg = MonitorConfig(segments=100, stations=11, lookahead="none",
-                        estimator=HeaveEstimatorConfig(window_s=20.0))
+                        estimator=HeaveEstimatorConfig(window_s=20.0), lowest_frequency_rad_s=0.65)
 
     def analyze():
         # analyze_bag's own pipeline, built here only to skip the 8 s Airy critical set-down

@@ -25,13 +25,22 @@ from rclpy.parameter import Parameter  # noqa: E402
 
 
 def simulator(ros, store: str):
+    """The simulator node and the estimator node that feeds it its screened samples and the
+    mean (issue 13: one chain; the simulator screens and fits nothing itself)."""
+    from riser_monitor.nodes.heave_estimator import HeaveEstimatorNode
     from riser_monitor.nodes.simulator import SimulatorNode
-    return ros.adopt(SimulatorNode(context=ros.context, parameter_overrides=[
+    est = ros.adopt(HeaveEstimatorNode(context=ros.context, parameter_overrides=[
+        Parameter("estimator.window_s", value=40.0),
+        Parameter("lowest_frequency_rad_s", value=0.35)]))
+    sim = ros.adopt(SimulatorNode(context=ros.context, parameter_overrides=[
         Parameter("segments", value=100), Parameter("stations", value=11),
-        Parameter("state_rate_hz", value=50.0), Parameter("lookahead", value="none"),
-        Parameter("markers", value=False), Parameter("estimator.window_s", value=40.0),
+        Parameter("state_period_s", value=0.02), Parameter("lookahead", value="none"),
+        Parameter("markers", value=False),
         Parameter("fatigue.store_path", value=store),
         Parameter("fatigue.count_period_s", value=5.0)]))
+    sim.estimator_node = est
+    assert ros.wait_for_subscribers(est.screened_pub, 1, timeout_s=10.0)
+    return sim
 
 
 def feed(ros, node, pub, t0, t1, a=1.0, omega=1.0):
@@ -62,6 +71,8 @@ def test_simulator_publishes_fatigue_and_the_damage_survives_a_restart_and_a_rep
         last = got[-1]
         node.destroy_node()                       # counts what is buffered, commits
         ros.executor.remove_node(node)
+        node.estimator_node.destroy_node()
+        ros.executor.remove_node(node.estimator_node)
         return last, node.sim.fatigue.summary()   # the last message, what the store holds
 
     first, stored = run(0.0, 60.0)
@@ -84,7 +95,8 @@ def _monitor(env, log):
     code = "import sys; from riser_monitor.nodes.monitor import main; sys.exit(main(sys.argv))"
     # a 20 s heave window: the simulator starts on the first valid estimate, after ~8 s
     return subprocess.Popen([sys.executable, "-c", code, "--ros-args", "-p",
-                             "fatigue.count_period_s:=2.0", "-p", "estimator.window_s:=20.0"],
+                             "fatigue.count_period_s:=2.0", "-p", "estimator.window_s:=20.0",
+                             "-p", "lowest_frequency_rad_s:=0.65"],
                             stdout=log, stderr=subprocess.STDOUT,
                             env=dict(env, PYTHONPATH=os.pathsep.join(
                                 [src, env.get("PYTHONPATH", "")])))

@@ -127,7 +127,7 @@ def test_pipeline_restart_resumes_the_damage_and_skips_replayed_heave(tmp_path):
                          progress=False)
     from riser_monitor.monitor.heave import HeaveEstimatorConfig
     cfg = MonitorConfig(segments=100, stations=11, lookahead="none", use_equilibrium_map=False,
-                        estimator=HeaveEstimatorConfig(window_s=20.0),
+                        estimator=HeaveEstimatorConfig(window_s=20.0), lowest_frequency_rad_s=0.65,
                         fatigue=FatigueConfig(store_path=str(tmp_path), count_period_s=5.0))
 
     def run(t0, t1):

@@ -26,11 +26,12 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
-from .fatigue_store import MEMORY, FatigueStore, resolve_store_path
+from ..settings import setting, validate_fields
+from .fatigue_store import FatigueStore, resolve_store_path
 from .rainflow_stream import StreamingRainflow
 from .sn_curves import SNCurve, curve_names, sn_curve
 
@@ -44,35 +45,35 @@ MEAN_STRESS = ("none", "dnv_base_material")
 class FatigueConfig:
     """Fatigue counting of the simulated riser (SI units)."""
 
-    enabled: bool = True                 # [-] count fatigue in the simulator stage
-    sn_curve: str = "D-cp"               # DNV-RP-C203 curve: <class>[-cp|-fc] (sn_curves.py)
-    scf: float = 1.0                     # [-] stress concentration factor on both terms
-    thickness_m: float = 0.0             # [m] wall thickness for the thickness effect; 0 = riser's
-    mean_stress: str = "none"            # none (welded) | dnv_base_material (section 2.5)
-    design_fatigue_factor: float = 10.0  # DFF [-] (DNV-ST-F201 Table 5-9: high safety class)
-    sample_period_s: float = 0.1         # [s] stress sampled this often (whole steps)
-    count_period_s: float = 60.0         # [s] data time between counts (and summaries); the
-    #                                      count is the stage's main cost (bench/bench_fatigue.py)
-    commit_interval_s: float = 60.0      # [s] data time between durable commits (loss on SIGKILL)
-    rate_window_s: float = 600.0         # [s] window of the damage rate
-    store_path: str = ":memory:"         # :memory: = not kept; "" = $XDG_STATE_HOME/riser_monitor
-    #                                      (what the shipped monitor.yaml sets); a dir or a file
+    enabled: bool = setting(True, unit="", description="count fatigue damage of the simulated riser")
+    sn_curve: str = setting("D-cp", unit="", choices=tuple(curve_names()),
+                            description="DNV-RP-C203 S-N curve <class>[-cp|-fc], e.g. D-cp")
+    scf: float = setting(1.0, unit="-", minimum=0.0, exclusive_minimum=True,
+                         description="stress concentration factor on the hot-spot stress")
+    thickness_m: float = setting(0.0, unit="m", minimum=0.0,
+                                 description="wall thickness of the thickness effect; 0 = the riser's")
+    mean_stress: str = setting("none", unit="", choices=MEAN_STRESS,
+                               description="none (welded) or dnv_base_material (DNV-RP-C203 2.5)")
+    design_fatigue_factor: float = setting(
+        10.0, unit="-", minimum=1.0,
+        description="DFF: allowed damage 1/DFF over the life (DNV-ST-F201 Table 5-9: high class)")
+    sample_period_s: float = setting(0.1, unit="s", minimum=0.0, exclusive_minimum=True,
+                                     description="hot-spot stress sampled this often (whole steps)")
+    count_period_s: float = setting(60.0, unit="s", minimum=0.0, exclusive_minimum=True,
+                                    description="data time between rainflow counts and riser/fatigue "
+                                    "(the count is the stage's main cost: bench/bench_fatigue.py)")
+    commit_interval_s: float = setting(60.0, unit="s", minimum=0.0, exclusive_minimum=True,
+                                       description="data time between durable commits (lost at "
+                                       "most on SIGKILL)")
+    rate_window_s: float = setting(600.0, unit="s", minimum=0.0, exclusive_minimum=True,
+                                   description="window of the damage rate")
+    store_path: str = setting(":memory:", unit="",
+                              description="SQLite store (file or directory); '' = "
+                              "$XDG_STATE_HOME/riser_monitor (the shipped monitor.yaml); "
+                              ":memory: = not kept")
 
     def __post_init__(self):
-        if self.sn_curve not in curve_names():
-            raise ValueError(f"sn_curve must be one of {curve_names()}, got {self.sn_curve!r}")
-        if self.mean_stress not in MEAN_STRESS:
-            raise ValueError(f"mean_stress must be one of {MEAN_STRESS}, got {self.mean_stress!r}")
-        for name in ("scf", "design_fatigue_factor", "sample_period_s", "count_period_s",
-                     "commit_interval_s", "rate_window_s"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
-                raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
-        if not (isinstance(self.thickness_m, (int, float)) and math.isfinite(self.thickness_m)
-                and self.thickness_m >= 0):
-            raise ValueError(f"thickness_m must be a finite number >= 0, got {self.thickness_m!r}")
-        if self.design_fatigue_factor < 1.0:
-            raise ValueError(f"design_fatigue_factor must be >= 1, got {self.design_fatigue_factor!r}")
+        validate_fields(self)
 
 
 @dataclass(frozen=True, kw_only=True)

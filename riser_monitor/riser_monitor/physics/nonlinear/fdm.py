@@ -56,6 +56,7 @@ import numpy as np
 from scipy.linalg import expm
 
 from ..model.params import RiserParams
+from ..model.registry import registrar
 from ..model.tension import tension_model_for
 
 try:  # numba is optional: the numpy scheme gives the same numbers, slower
@@ -73,13 +74,8 @@ SCHEMES: dict[str, type] = {}
 _NO_PROBES = np.zeros(0, dtype=np.int64)
 
 
-def add_scheme(name: str):
-    """Register a time-stepping kernel class under ``name`` (dedalus-style registry)."""
-    def deco(cls):
-        cls.name = name
-        SCHEMES[name] = cls
-        return cls
-    return deco
+#: ``@add_scheme("name")``: register a time-stepping kernel class (dedalus-style registry)
+add_scheme = registrar(SCHEMES)
 
 
 # ---------------------------------------------------------------------------------------
