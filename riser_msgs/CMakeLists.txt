@@ -10,6 +10,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/StabilityAssessment.msg"
   "msg/RiserState.msg"
   "msg/RegimeAlarm.msg"
+  "msg/SeaState.msg"
   "msg/Fatigue.msg"
   "msg/HeaveSample.msg"
   DEPENDENCIES std_msgs

@@ -115,6 +115,8 @@
     alarm.rise_hold_s: 0.0                   # [s]
     alarm.fall_updates: 5
     alarm.fall_hold_s: 30.0                  # [s]
+    alarm.warn_probability: 0.01             # [-] random sea: P(trough > a_cr within T) -> WARN
+    alarm.alarm_probability: 0.1             # [-] random sea: ... -> ALARM
     alarm.stale_exit_updates: 3              # [-] judged updates on fresh heave to leave STALE
     alarm.warn_fatigue_rate_per_year: 1.0    # [1/year] fatigue damage rate -> WARN
     diagnostics_period_s: 1.0

@@ -18,6 +18,7 @@ from riser_msgs.msg import HeaveEstimate as HeaveEstimateMsg
 from riser_msgs.msg import HeaveSample as HeaveSampleMsg
 from riser_msgs.msg import RegimeAlarm as RegimeAlarmMsg
 from riser_msgs.msg import RiserState as RiserStateMsg
+from riser_msgs.msg import SeaState as SeaStateMsg
 from riser_msgs.msg import StabilityAssessment as StabilityAssessmentMsg
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
@@ -26,6 +27,9 @@ from .monitor.alarm_logic import DIAGNOSTIC_LEVEL
 from .monitor.fatigue import FatigueSummary
 from .monitor.heave import harmonic_share
 from .monitor.records import AlarmOutput, HeaveEstimate, RiserStateSummary, StabilityResult
+from .monitor.sea_state import _MSG_FLOATS as _SEA_FLOATS
+from .monitor.sea_state import HeaveClass, SeaState
+from .physics.model.extremes import TroughExtremes
 from .physics.model.regime import AlarmLevel, Regime
 
 _UINT32_MAX = 2**32 - 1
@@ -116,6 +120,46 @@ def msg_to_heave_estimate(m: HeaveEstimateMsg) -> HeaveEstimate:
         quality=m.quality, valid=bool(m.valid), reason=m.reason, age_s=m.age_s,
         rejected_by_reason=tuple(zip(m.rejected_reasons, (int(v) for v in m.rejected_counts))),
         epoch=int(m.epoch))
+
+
+# ---- SeaState ---------------------------------------------------------------------------
+def sea_state_to_msg(ss: SeaState, frame_id: str = "", confidence: float = 0.95) -> SeaStateMsg:
+    m = SeaStateMsg()
+    m.header.stamp = to_stamp(ss.stamp_s)
+    m.header.frame_id = frame_id
+    for name, value in ss.message_fields(confidence).items():
+        if name in ("sample_count", "rejected_count", "segments", "segments_skipped",
+                    "realizations"):
+            value = _u32(value)
+        setattr(m, name, value)
+    return m
+
+
+def msg_to_sea_state(m: SeaStateMsg) -> SeaState:
+    """The record the alarm and stability stages need (spectral moments and spectrum omitted:
+    m0 from H_s, the extremes' sigma from the basis H_s)."""
+    kw = {name: float(getattr(m, name)) for name in _SEA_FLOATS}
+    nan = math.nan
+    ext = None
+    if m.extremes_method:
+        ext = TroughExtremes(horizon_s=m.horizon_s, critical_set_down_m=m.critical_set_down_m,
+                             sigma_m=m.basis_hs_m / 4.0, zero_crossing_period_s=m.tz_s,
+                             bandwidth_q=m.bandwidth_q, exceedances_per_hour=m.exceedances_per_hour,
+                             probability_in_horizon=m.exceedance_probability,
+                             most_probable_max_trough_m=m.most_probable_max_trough_m,
+                             method=m.extremes_method,
+                             probability_lower=m.exceedance_probability_lower,
+                             probability_upper=m.exceedance_probability_upper,
+                             realizations=int(m.realizations))
+    return SeaState(stamp_s=from_stamp(m.header.stamp), provisional=bool(m.provisional),
+                    sample_count=int(m.sample_count), rejected_count=int(m.rejected_count),
+                    segments=int(m.segments), segments_skipped=int(m.segments_skipped),
+                    m0_m2=(m.hs_m / 4.0) ** 2, m1_m2_rad_s=nan, m2_m2_rad2_s2=nan,
+                    heave_class=HeaveClass(int(m.heave_class)), changing=bool(m.changing),
+                    valid=bool(m.valid), reason=m.reason,
+                    basis_provisional=bool(m.basis_provisional),
+                    basis_class=HeaveClass(int(m.basis_class)), extremes=ext,
+                    probability_source=m.probability_source, **kw)
 
 
 # ---- StabilityAssessment ----------------------------------------------------------------

@@ -36,6 +36,7 @@ from .writer import BagWriter, WriterOptions
 HEAVE_TYPE = "geometry_msgs/msg/PointStamped"
 OUTPUT_TOPICS = {
     "HeaveEstimate": ("/heave/estimate", "riser_msgs/msg/HeaveEstimate"),
+    "SeaState": ("/heave/sea_state", "riser_msgs/msg/SeaState"),
     "StabilityResult": ("/riser/stability", "riser_msgs/msg/StabilityAssessment"),
     "RiserStateSummary": ("/riser/state", "riser_msgs/msg/RiserState"),
     "AlarmOutput": ("/riser/alarm", "riser_msgs/msg/RegimeAlarm"),
@@ -120,7 +121,8 @@ class ConversionsEncoder:
 
         self.frame_id = frame_id
         self._serialize = serialize_message
-        self._convert = {"HeaveEstimate": c.heave_estimate_to_msg, "StabilityResult": c.stability_to_msg,
+        self._convert = {"HeaveEstimate": c.heave_estimate_to_msg, "SeaState": c.sea_state_to_msg,
+                         "StabilityResult": c.stability_to_msg,
                          "RiserStateSummary": c.state_to_msg, "AlarmOutput": c.alarm_to_msg,
                          "FatigueSummary": c.fatigue_to_msg}
 
@@ -171,11 +173,14 @@ class OutputEncoder:
         topic, type_name = key
         cls = self.store.types[type_name]
         values = {}
+        flat = out.message_fields() if hasattr(out, "message_fields") else None
         for name in self._fields[type_name]:
             if name == "header":
                 values[name] = self.header(getattr(out, "stamp_s", math.nan))
                 continue
-            v = getattr(out, name)
+            v = flat[name] if flat is not None else getattr(out, name)
+            if isinstance(v, list):
+                v = np.asarray(v, dtype=np.float64)
             if isinstance(v, enum.Enum):
                 v = int(v.value)
             elif isinstance(v, np.ndarray):

@@ -19,6 +19,30 @@ Level policy (raw level of one update, highest rule wins; docs/nodes.md repeats 
            ``warn_fatigue_rate_per_year`` (riser/fatigue, monitor/fatigue.py).
 * OK       otherwise (Floquet-stable, margins comfortable, low stress).
 
+Random sea (the sea state's basis class is NARROW_BAND or BROAD_BAND, monitor/sea_state.py;
+a HARMONIC sea, or no sea-state estimate, is judged by the rules above exactly as before):
+the verdict rests on the sea state's basis (the standard record, replaced only when a new one
+disagrees beyond its confidence interval) and its short-term extremes of the set-down
+(physics/model/extremes.py), ``p = P(deepest trough deeper than a_cr within T)``:
+
+* CRITICAL stress utilization >= ``critical_utilization`` or the simulated riser NOW beyond
+           the small-rotation model (as above: the live simulation on the measured heave);
+           static buckling (narrow-band, harmonic-equivalent point below the map).
+* ALARM    ``p >= alarm_probability`` (0.1): troughs beyond the critical set-down, the
+           necessary condition of local dynamic buckling, are to be expected in T (regime
+           local dynamic buckling: super-critical for a narrow-band sea whose harmonic
+           equivalent (H_s/2, omega_p) is Floquet-unstable above 0.5 rad/s, else
+           sub-critical), or utilization > ``alarm_utilization``.
+* WARN     ``p >= warn_probability`` (0.01); a narrow-band sea whose harmonic-equivalent point
+           is Floquet-unstable (regime parametric resonance, "harmonic equivalent");
+           utilization > ``warn_utilization``; a narrow-band equivalent point outside the map.
+* OK       otherwise.
+
+The governing stress of a random sea is the simulated one only (the equilibrium map's
+prediction at the harmonic equivalent is not a random-sea prediction).  The reason says what
+the verdict rests on (e.g. "troughs beyond a_cr 3.21 m expected every 4.2 min; P(3 h) =
+1.00"), and "provisional" while the record is shorter than the standard one.
+
 Governing stress: the largest of the look-ahead's predicted equilibrium stress and the
 simulated maximum stress over the last ``stress_memory_s`` of data time.
 
@@ -46,7 +70,9 @@ from collections import deque
 from dataclasses import dataclass
 
 from ..settings import setting, validate_fields
+from .assessment import SUBCRITICAL_MAX_FREQUENCY_RAD_S
 from .records import AlarmOutput, HeaveEstimate, RiserStateSummary, StabilityResult
+from .sea_state import HeaveClass, SeaState
 from ..physics.model.regime import AlarmLevel, Regime
 
 _LOCAL_BUCKLING = (Regime.SUBCRITICAL_LOCAL_BUCKLING, Regime.SUPERCRITICAL_LOCAL_BUCKLING)
@@ -85,6 +111,12 @@ class AlarmPolicy:
     fall_hold_s: float = setting(30.0, unit="s", minimum=0.0,
                                  description="seconds a lower level must persist before the "
                                  "alarm falls")
+    warn_probability: float = setting(
+        0.01, unit="-", minimum=0.0, exclusive_minimum=True, maximum=1.0,
+        description="random sea: P(trough deeper than a_cr within T) for WARN")
+    alarm_probability: float = setting(
+        0.1, unit="-", minimum=0.0, exclusive_minimum=True, maximum=1.0,
+        description="random sea: P(trough deeper than a_cr within T) for ALARM")
     stale_exit_updates: int = setting(3, unit="-", integer=True, minimum=1,
                                       description="judged updates on fresh heave needed to leave "
                                       "STALE")
@@ -97,6 +129,9 @@ class AlarmPolicy:
         validate_fields(self)
         if not self.warn_utilization <= self.alarm_utilization < self.critical_utilization:
             raise ValueError("need warn_utilization <= alarm_utilization < critical_utilization")
+        if not self.warn_probability <= self.alarm_probability < 1.0:
+            raise ValueError("need 0 < warn_probability <= alarm_probability < 1, got "
+                             f"{self.warn_probability!r}, {self.alarm_probability!r}")
 
 
 @dataclass(frozen=True)
@@ -116,7 +151,8 @@ class Verdict:
 def judge(policy: AlarmPolicy, yield_stress_pa: float, now_s: float,
           estimate: HeaveEstimate | None, stability: StabilityResult | None,
           state: RiserStateSummary | None, simulated_stress_pa: float = math.nan,
-          last_heave_s: float = math.nan, input_faults: tuple = (), fatigue=None) -> Verdict:
+          last_heave_s: float = math.nan, input_faults: tuple = (), fatigue=None,
+          sea_state: SeaState | None = None) -> Verdict:
     """The raw level for one update (policy in the module docstring)."""
     if input_faults:
         return Verdict(AlarmLevel.STALE, Regime.UNKNOWN, "; ".join(input_faults))
@@ -135,6 +171,9 @@ def judge(policy: AlarmPolicy, yield_stress_pa: float, now_s: float,
     if estimate.quality < policy.min_quality:
         return Verdict(AlarmLevel.STALE, Regime.UNKNOWN,
                        f"heave quality {estimate.quality:.2f} < {policy.min_quality:.2f}")
+    if is_random_sea(sea_state):
+        return judge_random_sea(policy, yield_stress_pa, sea_state, stability, state,
+                                simulated_stress_pa, fatigue)
     if stability is None:
         return Verdict(AlarmLevel.STALE, Regime.UNKNOWN, "no stability assessment yet",
                        estimate.amplitude_m, estimate.frequency_rad_s)
@@ -194,6 +233,79 @@ def judge(policy: AlarmPolicy, yield_stress_pa: float, now_s: float,
     return v(AlarmLevel.OK, f"stable (multiplier {mult:.3f})")
 
 
+def is_random_sea(sea_state: SeaState | None) -> bool:
+    """True when the sea state's verdict basis is a random (narrow- or broad-band) sea."""
+    return (sea_state is not None and sea_state.valid and sea_state.extremes is not None
+            and sea_state.basis_class in (HeaveClass.NARROW_BAND, HeaveClass.BROAD_BAND))
+
+
+def judge_random_sea(policy: AlarmPolicy, yield_stress_pa: float, sea_state: SeaState,
+                     stability: StabilityResult | None, state: RiserStateSummary | None,
+                     simulated_stress_pa: float = math.nan, fatigue=None) -> Verdict:
+    """The raw level of a random sea (policy in the module docstring)."""
+    ext = sea_state.extremes
+    p = ext.probability_in_horizon
+    narrow = sea_state.basis_class == HeaveClass.NARROW_BAND
+    # the harmonic-equivalent Floquet point counts for a narrow-band sea only
+    eq = stability if (narrow and stability is not None) else None
+    a = sea_state.significant_amplitude_m
+    om = sea_state.basis_peak_frequency_rad_s
+    mult = eq.max_multiplier if eq is not None else math.nan
+    stress = simulated_stress_pa
+    util = stress / yield_stress_pa if math.isfinite(stress) else math.nan
+    validity = bool(state is not None and state.max_slope_squared > state.validity_limit)
+    every = ext.minutes_between_exceedances
+    hours = ext.horizon_s / 3600.0
+    troughs = (f"troughs beyond a_cr {ext.critical_set_down_m:.2f} m expected every "
+               f"{every:.1f} min; P({hours:g} h) = {p:.2f}" if math.isfinite(every) and every < 1e5
+               else f"P(trough beyond a_cr {ext.critical_set_down_m:.2f} m in {hours:g} h) = "
+               f"{p:.2g}")
+    kind = f"{sea_state.basis_class.label.replace('_', '-')} sea, H_s {sea_state.basis_hs_m:.2f} m, " \
+        f"T_p {sea_state.basis_tp_s:.1f} s"
+    tag = f"{kind}{', provisional' if sea_state.basis_provisional else ''}"
+    if p >= policy.alarm_probability:
+        supercritical = (eq is not None and not eq.stable and math.isfinite(om)
+                         and om > SUBCRITICAL_MAX_FREQUENCY_RAD_S)
+        regime = (Regime.SUPERCRITICAL_LOCAL_BUCKLING if supercritical
+                  else Regime.SUBCRITICAL_LOCAL_BUCKLING)
+    elif eq is not None and not eq.stable:
+        regime = Regime.PARAMETRIC_RESONANCE
+    else:
+        regime = Regime.STABLE
+    if eq is not None and eq.regime == Regime.STATIC_BUCKLING and p >= policy.alarm_probability:
+        regime = Regime.STATIC_BUCKLING
+
+    def v(level, reason):
+        return Verdict(level, regime, f"{reason} ({tag})", a, om, stress, util, mult)
+
+    if math.isfinite(util) and util >= policy.critical_utilization:
+        return v(AlarmLevel.CRITICAL, f"simulated bending stress {stress / 1e6:.0f} MPa at or "
+                 f"beyond yield ({util:.2f} of sigma_y)")
+    if regime == Regime.STATIC_BUCKLING:
+        return v(AlarmLevel.CRITICAL, f"static buckling at quasi-static heave: {troughs}")
+    if validity:
+        return v(AlarmLevel.CRITICAL, "simulated rotation (dw/dz)^2 beyond the model's "
+                 "small-rotation limit")
+    if p >= policy.alarm_probability:
+        return v(AlarmLevel.ALARM, f"local dynamic buckling possible: {troughs}")
+    if math.isfinite(util) and util > policy.alarm_utilization:
+        return v(AlarmLevel.ALARM, f"simulated bending stress {util:.2f} of yield")
+    if p >= policy.warn_probability:
+        return v(AlarmLevel.WARN, troughs)
+    if regime == Regime.PARAMETRIC_RESONANCE:
+        return v(AlarmLevel.WARN, f"harmonic equivalent (H_s/2 {a:.2f} m, omega_p {om:.3f} "
+                 f"rad/s) Floquet-unstable (multiplier {mult:.3f})")
+    if math.isfinite(util) and util > policy.warn_utilization:
+        return v(AlarmLevel.WARN, f"simulated bending stress {util:.2f} of yield")
+    rate = fatigue.max_damage_rate_per_year if fatigue is not None else math.nan
+    if math.isfinite(rate) and rate > policy.warn_fatigue_rate_per_year:
+        return v(AlarmLevel.WARN, f"fatigue damage rate {rate:.3g}/year at "
+                 f"{fatigue.worst_depth_m:.0f} m")
+    if eq is not None and eq.outside_map:
+        return v(AlarmLevel.WARN, "harmonic-equivalent point outside the stability map")
+    return v(AlarmLevel.OK, f"stable: {troughs}")
+
+
 class AlarmLogic:
     """Stateful alarm: remembers the inputs, applies the policy and the hysteresis."""
 
@@ -203,6 +315,7 @@ class AlarmLogic:
         self.estimate: HeaveEstimate | None = None
         self.stability: StabilityResult | None = None
         self.state: RiserStateSummary | None = None
+        self.sea_state: SeaState | None = None
         self.fatigue = None                         # latest FatigueSummary (monitor/fatigue.py)
         self.last_heave_s = math.nan
         self.clock_s = -math.inf                    # data clock: largest data time seen
@@ -236,6 +349,9 @@ class AlarmLogic:
         if math.isfinite(est.stamp_s) and math.isfinite(est.age_s):
             self.clock_s = max(self.clock_s, est.stamp_s + est.age_s)
 
+    def on_sea_state(self, ss: SeaState) -> None:
+        self.sea_state = ss
+
     def on_stability(self, st: StabilityResult) -> None:
         self.stability = st
 
@@ -263,7 +379,7 @@ class AlarmLogic:
         now_s = self.clock_s if math.isfinite(self.clock_s) else now_s
         verdict = judge(p, self.yield_stress_pa, now_s, self.estimate, self.stability, self.state,
                         self.simulated_stress_pa(), self.last_heave_s, self.input_faults,
-                        fatigue=self.fatigue)
+                        fatigue=self.fatigue, sea_state=self.sea_state)
         self.last_verdict = verdict
         raw = verdict.level
         stale_hold = ""

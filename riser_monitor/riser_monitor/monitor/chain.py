@@ -18,6 +18,9 @@ Stages (input -> output)
                          StabilityResult (map look-ahead) -> RiserStateSummary: the nonlinear
                          finite-difference riser (physics/nonlinear/fdm.py) driven by the
                          MEASURED heave, plus the forward-run look-ahead.
+:class:`SeaStateStage`   screened samples + HeaveEstimate -> SeaState: standard-record sea
+                         state, heave class, verdict basis and set-down extremes
+                         (monitor/sea_state.py); its class picks the heave point.
 :class:`AlarmLogic`      HeaveEstimate + StabilityResult + RiserStateSummary -> AlarmOutput:
                          policy and hysteresis (monitor/alarm_logic.py).
 :class:`DataClock`       the one "data clock" (newest stamp + time since it arrived) of the
@@ -28,7 +31,7 @@ Usage::
     pipe = MonitorPipeline(RiserParams(), MonitorConfig())
     for t, h in samples:
         for out in pipe.push_heave(t, h):
-            ...   # HeaveEstimate | StabilityResult | RiserStateSummary | AlarmOutput
+            ...   # HeaveEstimate | SeaState | StabilityResult | RiserStateSummary | AlarmOutput
     pipe.tick(now_s)   # data time passes without samples (sensor stopped): STALE
 """
 from __future__ import annotations
@@ -43,6 +46,7 @@ import numpy as np
 
 from ..maps.store import GridMap, MapMismatchError
 from .screening import Decimator
+from .sea_state import HeaveClass, SeaState, SeaStateStage
 from ..physics.model.params import RiserParams
 from ..physics.model.regime import Regime
 from .alarm_logic import AlarmLogic
@@ -210,14 +214,23 @@ def _restamp(est: HeaveEstimate, now_s: float) -> HeaveEstimate:
     return HeaveEstimate(**d)
 
 
-def heave_point(est: HeaveEstimate, mode: str, min_harmonic_fraction: float) -> tuple[float, float]:
+def heave_point(est: HeaveEstimate, mode: str, min_harmonic_fraction: float,
+                sea_state: SeaState | None = None) -> tuple[float, float]:
     """(a [m], Omega [rad/s]) looked up in the maps for this estimate.
 
     ``harmonic``: the sine fit; ``spectral``: (significant amplitude 2 std = H_s/2, peak
-    frequency), the equivalent harmonic of an irregular sea; ``auto``: the harmonic fit when
-    it explains at least ``min_harmonic_fraction`` of the variance (``harmonic_share``, which
-    the HeaveEstimate message carries implicitly), else spectral.
+    frequency), the equivalent harmonic of an irregular sea; ``auto``: by the sea state's
+    classification (monitor/sea_state.py): the sine fit of a HARMONIC sea, the harmonic
+    equivalent (H_s/2, omega_p) of the verdict basis of a random one.  Without a valid sea
+    state (the first minute, or a stage fed no sea state) ``auto`` keeps the former rule: the
+    sine fit when it explains at least ``min_harmonic_fraction`` of the variance
+    (``harmonic_share``), else spectral.
     """
+    if mode == "auto" and sea_state is not None and sea_state.valid \
+            and sea_state.basis_class != HeaveClass.UNKNOWN:
+        if sea_state.basis_class == HeaveClass.HARMONIC:
+            return est.amplitude_m, est.frequency_rad_s
+        return sea_state.significant_amplitude_m, sea_state.basis_peak_frequency_rad_s
     share = harmonic_share(est.amplitude_m, est.significant_amplitude_m)
     if mode == "harmonic" or (mode == "auto" and share >= min_harmonic_fraction):
         return est.amplitude_m, est.frequency_rad_s
@@ -274,11 +287,12 @@ class StabilityStage:
                                   "fingerprint": self.equilibrium_map.fingerprint}
         return out
 
-    def assess(self, est: HeaveEstimate) -> StabilityResult | None:
+    def assess(self, est: HeaveEstimate, sea_state: SeaState | None = None
+               ) -> StabilityResult | None:
         """None for an invalid estimate (nothing trustworthy to look up)."""
         if not est.valid:
             return None
-        a, om = heave_point(est, self.mode, self.min_harmonic_fraction)
+        a, om = heave_point(est, self.mode, self.min_harmonic_fraction, sea_state)
         return assess_stability(self.floquet_map, self.critical_set_down_m, est.stamp_s, om, a,
                                 equilibrium_map=self.equilibrium_map, map_name=self.map_name)
 
@@ -521,6 +535,8 @@ class MonitorPipeline:
             params, config, floquet_map=floquet_map, equilibrium_map=equilibrium_map,
             critical_set_down_m=critical_set_down_m)
         self.equilibrium_note = self.stability.equilibrium_note
+        self.sea_state = SeaStateStage(config.sea_state, self.stability.critical_set_down_m,
+                                       config.estimate_period_s)
         self.simulator = SimulatorStage(params, config) if config.simulate else None
         self.alarm = AlarmLogic(config.alarm, params.yield_stress_pa)
         self.latest_alarm: AlarmOutput | None = None
@@ -530,6 +546,7 @@ class MonitorPipeline:
         out: list = []
         accepted = self.estimator.push(t_s, h_m)
         if accepted:
+            self.sea_state.add_samples(accepted)
             self.alarm.on_heave(accepted[-1][0])
         if self.simulator is not None and (accepted or
                                            self.estimator.window.epoch != self.simulator.epoch):
@@ -556,7 +573,10 @@ class MonitorPipeline:
         est = self.estimator.estimate(now_s)
         out.append(est)
         self.alarm.on_estimate(est)
-        st = self.stability.assess(est)
+        ss = self.sea_state.update(est)
+        out.append(ss)
+        self.alarm.on_sea_state(ss)
+        st = self.stability.assess(est, ss)
         if self.simulator is not None:
             self.simulator.observe(est, st)
         if st is not None:

@@ -18,6 +18,7 @@ from ..settings import as_plain_dict, from_plain_dict, nested, setting, validate
 from .alarm_logic import AlarmPolicy
 from .fatigue import FatigueConfig
 from .heave import HeaveEstimatorConfig
+from .sea_state import SeaStateConfig
 
 HEAVE_POINTS = ("auto", "harmonic", "spectral")
 LOOKAHEADS = ("auto", "map", "forward", "none")
@@ -33,6 +34,9 @@ class MonitorConfig:
     estimator: HeaveEstimatorConfig = nested(HeaveEstimatorConfig, node="heave_estimator",
                                              description="sliding-window estimator")
     alarm: AlarmPolicy = nested(AlarmPolicy, node="alarm", description="alarm policy")
+    sea_state: SeaStateConfig = nested(SeaStateConfig, node="heave_estimator",
+                                       description="standard-record sea state and set-down "
+                                       "extremes (issue 10; no ROS parameters yet)")
     fatigue: FatigueConfig = nested(FatigueConfig, node="simulator",
                                     description="rainflow + Miner damage (issue 15)")
     lowest_frequency_rad_s: float = setting(

@@ -132,12 +132,22 @@ def harmonic_share(amplitude_m: float, significant_amplitude_m: float) -> float:
 def sine_fit(t: np.ndarray, h: np.ndarray, omega: float):
     """Linear least squares of h ~ c0 + c1 sin(omega t) + c2 cos(omega t).
 
-    Returns ``(coefficients, residual sum of squares)``.
+    Solved through the 3 x 3 normal equations (the fit runs ~20 times per estimate; ~5x
+    faster than ``lstsq`` on the design matrix); ``lstsq`` takes over when they are
+    ill-conditioned (less than about a period in the record).  Returns ``(coefficients,
+    residual sum of squares)``, the residual summed explicitly (no cancellation).
     """
     x = omega * t
-    design = np.column_stack((np.ones_like(t), np.sin(x), np.cos(x)))
-    coef, *_ = np.linalg.lstsq(design, h, rcond=None)
-    r = h - design @ coef
+    sn, cs = np.sin(x), np.cos(x)
+    ss, sc = float(sn @ sn), float(sn @ cs)
+    s1, c1 = float(sn.sum()), float(cs.sum())
+    gram = np.array([[float(t.size), s1, c1], [s1, ss, sc], [c1, sc, float(t.size) - ss]])
+    rhs = np.array([float(h.sum()), float(sn @ h), float(cs @ h)])
+    if np.linalg.cond(gram) < 1e8:
+        coef = np.linalg.solve(gram, rhs)
+    else:
+        coef, *_ = np.linalg.lstsq(np.column_stack((np.ones_like(t), sn, cs)), h, rcond=None)
+    r = h - coef[0] - coef[1] * sn - coef[2] * cs
     return coef, float(r @ r)
 
 

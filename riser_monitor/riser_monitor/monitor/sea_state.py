@@ -84,29 +84,33 @@ class HeaveClass(enum.IntEnum):
         return self.name.lower()
 
 
+#: fields that are no ROS parameter (settings.flat_fields skips them): code / tests set them
+_INTERNAL = {"ros": False}
+
+
 @dataclass(frozen=True, kw_only=True)
 class SeaStateConfig:
     """Settings of the sea-state estimator (SI units)."""
 
-    record_s: float = DEFAULT_RECORD_S     # [s] standard record the verdict rests on
-    segment_s: float = 200.0               # [s] Welch segment length
-    overlap: float = 0.5                   # [-] Welch segment overlap fraction, in [0, 0.9]
-    min_record_s: float = 60.0             # [s] shortest record estimated at all (provisional)
-    min_frequency_rad_s: float = 0.05      # [rad/s] band of the spectral moments
-    max_frequency_rad_s: float = 3.0       # [rad/s]
-    confidence: float = 0.95               # [-] level of the H_s interval
-    gap_s: float = 1.5                     # [s] a spacing longer than this is a gap
-    harmonic_min_share: float = 0.9        # [-] trend-window R^2 needed for HARMONIC ...
-    harmonic_hold_s: float = 30.0          # [s] ... at every update of this last span,
-    harmonic_min_line_share: float = 0.9   # [-] or the record's strongest line carries this ...
-    harmonic_line_min_share: float = 0.5   # [-] ... and the trend R^2 is at least this
-    narrow_max_bandwidth: float = 0.3      # [-] q at most this: narrow-band
-    secondary_peak_ratio: float = 0.3      # [-] a second peak above this share: multi-modal
-    tp_change_fraction: float = 0.15       # [-] relative T_p change that replaces the reference
-    horizon_s: float = DEFAULT_HORIZON_S   # [s] T of the extreme statistics
-    simulate_extremes: bool = True         # [-] count P by simulation for each new reference
-    realizations: int = 1000               # [-] simulated records per reference
-    seed: int = 0                          # [-] seed of the simulation
+    record_s: float = field(default=DEFAULT_RECORD_S, metadata=_INTERNAL)  # [s] standard record the verdict rests on
+    segment_s: float = field(default=200.0, metadata=_INTERNAL)  # [s] Welch segment length
+    overlap: float = field(default=0.5, metadata=_INTERNAL)  # [-] Welch segment overlap fraction, in [0, 0.9]
+    min_record_s: float = field(default=60.0, metadata=_INTERNAL)  # [s] shortest record estimated at all (provisional)
+    min_frequency_rad_s: float = field(default=0.05, metadata=_INTERNAL)  # [rad/s] band of the spectral moments
+    max_frequency_rad_s: float = field(default=3.0, metadata=_INTERNAL)  # [rad/s]
+    confidence: float = field(default=0.95, metadata=_INTERNAL)  # [-] level of the H_s interval
+    gap_s: float = field(default=1.5, metadata=_INTERNAL)  # [s] a spacing longer than this is a gap
+    harmonic_min_share: float = field(default=0.9, metadata=_INTERNAL)  # [-] trend-window R^2 needed for HARMONIC ...
+    harmonic_hold_s: float = field(default=30.0, metadata=_INTERNAL)  # [s] ... at every update of this last span,
+    harmonic_min_line_share: float = field(default=0.9, metadata=_INTERNAL)  # [-] or the record's strongest line carries this ...
+    harmonic_line_min_share: float = field(default=0.5, metadata=_INTERNAL)  # [-] ... and the trend R^2 is at least this
+    narrow_max_bandwidth: float = field(default=0.3, metadata=_INTERNAL)  # [-] q at most this: narrow-band
+    secondary_peak_ratio: float = field(default=0.3, metadata=_INTERNAL)  # [-] a second peak above this share: multi-modal
+    tp_change_fraction: float = field(default=0.15, metadata=_INTERNAL)  # [-] relative T_p change that replaces the reference
+    horizon_s: float = field(default=DEFAULT_HORIZON_S, metadata=_INTERNAL)  # [s] T of the extreme statistics
+    simulate_extremes: bool = field(default=True, metadata=_INTERNAL)  # [-] count P by simulation for each new reference
+    realizations: int = field(default=1000, metadata=_INTERNAL)  # [-] simulated records per reference
+    seed: int = field(default=0, metadata=_INTERNAL)  # [-] seed of the simulation
 
     def __post_init__(self):
         for name in ("record_s", "segment_s", "min_record_s", "min_frequency_rad_s",

@@ -31,6 +31,7 @@ from ..physics.model.params import RiserParams
 HEAVE_TOPIC = "platform/heave"
 SCREENED_TOPIC = "heave/screened"      # the estimator's accepted samples (drive the simulator)
 ESTIMATE_TOPIC = "heave/estimate"
+SEA_STATE_TOPIC = "heave/sea_state"
 STABILITY_TOPIC = "riser/stability"
 STATE_TOPIC = "riser/state"
 ALARM_TOPIC = "riser/alarm"

@@ -60,6 +60,7 @@ class AlarmNode(Node):
         self.create_subscription(conversions.StabilityAssessmentMsg, c.STABILITY_TOPIC,
                                  self._on_stability, q)
         self.create_subscription(conversions.RiserStateMsg, c.STATE_TOPIC, self._on_state, q)
+        self.create_subscription(conversions.SeaStateMsg, c.SEA_STATE_TOPIC, self._on_sea_state, q)
         self.create_subscription(conversions.FatigueMsg, c.FATIGUE_TOPIC, self._on_fatigue, q)
         self.period_s = period
         self.create_timer(period, self._on_timer)
@@ -102,6 +103,9 @@ class AlarmNode(Node):
         st = conversions.msg_to_stability(msg)
         self.logic.on_stability(st)
         self._update(st.stamp_s)
+
+    def _on_sea_state(self, msg) -> None:
+        self.logic.on_sea_state(conversions.msg_to_sea_state(msg))
 
     def _on_state(self, msg) -> None:
         self.logic.on_state(conversions.msg_to_state(msg))

@@ -7,7 +7,10 @@ sensor-data QoS.  Publishes
 * every accepted (screened) sample on ``heave/screened`` (riser_msgs/HeaveSample with the
   screening epoch, reliable): the samples
   that drive the simulator, so a sample is screened once, here;
-* riser_msgs/HeaveEstimate on ``heave/estimate`` (reliable) every ``estimate_period_s`` of DATA
+* riser_msgs/SeaState on ``heave/sea_state`` (reliable; the standard-record sea state, heave
+  class, verdict basis and set-down extremes, monitor/sea_state.py; needs the riser for a_cr),
+  then
+* riser_msgs/HeaveEstimate on ``heave/estimate`` (reliable), both every ``estimate_period_s`` of DATA
   time (sample stamps), computed in the callback of the sample that makes it due, so the
   latency is one fit (~ms).
 
@@ -25,6 +28,8 @@ from std_msgs.msg import Float64
 
 from .. import conversions
 from ..monitor.chain import DataClock, EstimatorStage
+from ..monitor.sea_state import SeaStateStage
+from ..physics.linear.buckling import critical_set_down_m
 from . import _common as c
 
 
@@ -45,6 +50,11 @@ class HeaveEstimatorNode(Node):
                           read_only=True, int_range=(1, 10000))
         self.stage = EstimatorStage(self.config, self.period_s)
         self.clock = DataClock()
+        self.params = c.declare_riser(self)
+        self.sea_config = config.sea_state
+        self.sea = SeaStateStage(self.sea_config, critical_set_down_m(self.params), self.period_s)
+        self.sea_pub = self.create_publisher(conversions.SeaStateMsg, c.SEA_STATE_TOPIC,
+                                             c.reliable_qos())
         self.received = 0
         self.pub = self.create_publisher(conversions.HeaveEstimateMsg, c.ESTIMATE_TOPIC,
                                          c.reliable_qos())
@@ -75,6 +85,7 @@ class HeaveEstimatorNode(Node):
         for t, h in accepted:
             self.screened_pub.publish(conversions.heave_sample_to_msg(t, h, epoch, self.frame_id))
         if accepted:
+            self.sea.add_samples(accepted)
             self.clock.saw(accepted[-1][0], self._now_s())
         if self.stage.due():
             self._publish(self.stage.estimate())
@@ -86,6 +97,9 @@ class HeaveEstimatorNode(Node):
             self._publish(self.stage.estimate(self.clock.now_s(now)))
 
     def _publish(self, est) -> None:
+        ss = self.sea.update(est)
+        self.sea_pub.publish(conversions.sea_state_to_msg(ss, self.frame_id,
+                                                          self.sea_config.confidence))
         self.pub.publish(conversions.heave_estimate_to_msg(est, self.frame_id))
 
 

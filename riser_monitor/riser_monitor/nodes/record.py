@@ -49,12 +49,13 @@ from riser_monitor.bag.qos import profile_from_rclpy
 from riser_monitor.bag.schema import DefinitionSource, normalize_type_name
 from riser_monitor.bag.writer import BagWriter, WriterOptions
 
-DEFAULT_TOPICS = ["platform/heave", "heave/estimate", "riser/stability", "riser/state",
+DEFAULT_TOPICS = ["platform/heave", "heave/estimate", "heave/sea_state", "riser/stability", "riser/state",
                   "riser/alarm", "riser/fatigue", "/diagnostics", CONFIG_TOPIC]
 #: Types of the suite's own topics (relative names), so they need no graph lookup.
 SUITE_TYPES = {
     "platform/heave": "geometry_msgs/msg/PointStamped",
     "heave/estimate": "riser_msgs/msg/HeaveEstimate",
+    "heave/sea_state": "riser_msgs/msg/SeaState",
     "riser/stability": "riser_msgs/msg/StabilityAssessment",
     "riser/state": "riser_msgs/msg/RiserState",
     "riser/alarm": "riser_msgs/msg/RegimeAlarm",

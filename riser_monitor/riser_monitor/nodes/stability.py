@@ -41,6 +41,9 @@ class StabilityNode(Node):
         st = self.stage
         self.pub = self.create_publisher(conversions.StabilityAssessmentMsg, c.STABILITY_TOPIC,
                                          c.reliable_qos())
+        self.sea_state = None
+        self.create_subscription(conversions.SeaStateMsg, c.SEA_STATE_TOPIC, self._on_sea_state,
+                                 c.reliable_qos())
         self.create_subscription(conversions.HeaveEstimateMsg, c.ESTIMATE_TOPIC, self._on_estimate,
                                  c.reliable_qos())
         note = st.equilibrium_note
@@ -50,8 +53,11 @@ class StabilityNode(Node):
                  + (f"equilibrium map {note}" if st.equilibrium_map is not None
                     else "Floquet + static margin" + (f" ({note})" if note else "")))
 
+    def _on_sea_state(self, msg) -> None:
+        self.sea_state = conversions.msg_to_sea_state(msg)
+
     def _on_estimate(self, msg) -> None:
-        st = self.stage.assess(conversions.msg_to_heave_estimate(msg))
+        st = self.stage.assess(conversions.msg_to_heave_estimate(msg), self.sea_state)
         if st is not None:
             self.pub.publish(conversions.stability_to_msg(st, self.frame_id))
 

@@ -45,6 +45,12 @@ class SyntheticHeaveNode(Node):
                        "irregular: platform heave natural period [s]", read_only=True)
         zeta = c.declare(self, "rao_damping_ratio", 0.2, "irregular: heave damping ratio [-]",
                          read_only=True)
+        spectrum_file = c.declare(self, "spectrum_file", "",
+                                  "irregular: spectrum file (frequency, density), e.g. a buoy's; "
+                                  "empty: JONSWAP", read_only=True)
+        unit = c.declare(self, "frequency_unit", "hz",
+                         "spectrum_file columns: hz (m^2/Hz) or rad_s (m^2 s/rad)",
+                         read_only=True, choices=("hz", "rad_s"))
         scenario = c.declare(self, "scenario", "build_up", "scenario name", read_only=True,
                              choices=tuple(SCENARIOS))
         hold = c.declare(self, "scenario_hold_s", 300.0, "scenario: hold of each sea state [s]",
@@ -62,7 +68,11 @@ class SyntheticHeaveNode(Node):
         elif kind == "irregular":
             self.source = make_source(kind, hs_m=hs, tp_s=tp, gamma=gamma,
                                       rao_natural_period_s=tn, rao_damping_ratio=zeta,
-                                      noise_std_m=noise, seed=seed)
+                                      noise_std_m=noise, seed=seed, spectrum_file=spectrum_file,
+                                      frequency_unit=unit)
+        elif scenario == "storm":
+            self.source = make_source(kind, scenario=scenario, gamma=gamma, noise_std_m=noise,
+                                      seed=seed)
         else:
             self.source = make_source(kind, scenario=scenario, hold_s=hold, ramp_s=ramp,
                                       noise_std_m=noise, seed=seed)

@@ -1,0 +1,155 @@
+"""A steady verdict for a steady irregular sea, and today's verdicts for harmonic heave.
+
+Done-when of issue 10, on DATA time through the pure chain (monitor/chain.py MonitorPipeline),
+so one hour of sea costs seconds: heave at 2 Hz, an estimate every 10 s, the shipped Floquet
+map of the Table 1 riser, no live simulation (its seed shows nothing in these seas; the
+simulator is exercised by test_pipeline.py).  After the first standard record (1200 s) the
+alarm level changes at most once and the regime not at all; H_s within 10 % of the whole
+record's 4 sigma and T_p within 10 % of the spectrum's peak in at least 95 % of the estimates.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from riser_monitor.monitor.alarm_logic import AlarmOutput, AlarmPolicy, judge
+from riser_monitor.monitor.chain import MonitorConfig, MonitorPipeline
+from riser_monitor.monitor.heave import HeaveEstimate
+from riser_monitor.monitor.sea_state import HeaveClass, SeaState, SeaStateConfig
+from riser_monitor.monitor.synthetic import HarmonicHeave, IrregularHeave, SpectrumHeave
+from riser_monitor.physics.model.params import RiserParams
+from riser_monitor.physics.model.regime import AlarmLevel, Regime
+
+PARAMS = RiserParams()
+
+
+def spectrum_file():
+    from importlib.resources import files
+    return str(files("riser_monitor") / "data" / "spectra" / "swell_and_wind_sea.txt")
+
+
+def config(**kw):
+    base = dict(estimate_period_s=10.0, simulate=False, use_equilibrium_map=False,
+                lookahead="none", sea_state=SeaStateConfig(realizations=500))
+    base.update(kw)
+    return MonitorConfig(**base)
+
+
+def run_hour(src, duration_s=3600.0, rate_hz=2.0, cfg=None):
+    pipe = MonitorPipeline(PARAMS, cfg or config())
+    t = np.arange(0.0, duration_s, 1.0 / rate_hz)
+    h = src.heave_m(t)
+    out = pipe.run(t, h)
+    return pipe, h, out
+
+
+def changes(seq):
+    return sum(1 for a, b in zip(seq, seq[1:]) if a != b)
+
+
+SEAS = {
+    "jonswap_hs6_tp14.8_g7": (IrregularHeave(hs_m=6.0, tp_s=14.8, gamma=7.0, seed=11), None),
+    "jonswap_hs8_tp12_g3.3": (IrregularHeave(hs_m=8.0, tp_s=12.0, gamma=3.3, seed=12), None),
+    "jonswap_hs12_tp10_g1": (IrregularHeave(hs_m=12.0, tp_s=10.0, gamma=1.0, seed=13), None),
+    "measured_shape_through_rao": (None, dict(hs_m=9.0, through_rao=True, seed=14)),
+    "measured_shape_as_heave_broad": (None, dict(hs_m=4.5, through_rao=False, seed=15)),
+}
+
+
+@pytest.mark.parametrize("name", list(SEAS))
+def test_a_steady_irregular_sea_gets_a_steady_verdict(name):
+    src, kw = SEAS[name]
+    if src is None:
+        src = SpectrumHeave.from_file(spectrum_file(), **kw)
+    pipe, h, out = run_hour(src)
+    pairs = [(s, a) for s, a in zip([o for o in out if isinstance(o, SeaState)],
+                                    [o for o in out if isinstance(o, AlarmOutput)])]
+    full = [(s, a) for s, a in pairs if s.valid and not s.provisional]
+    assert len(full) > 200
+    levels = [a.level for _, a in full]
+    regimes = [a.regime for _, a in full]
+    assert changes(levels) <= 1, [lv.name for lv in levels]
+    assert changes(regimes) == 0
+    assert all(s.heave_class != HeaveClass.HARMONIC for s, _ in full)
+    hs_true = 4.0 * h.std()
+    tp_true = 2 * math.pi / src.peak_frequency_rad_s
+    hs_ok = np.mean([abs(s.hs_m - hs_true) <= 0.1 * hs_true for s, _ in full])
+    tp_ok = np.mean([abs(s.tp_s - tp_true) <= 0.1 * tp_true for s, _ in full])
+    assert hs_ok >= 0.95 and tp_ok >= 0.95, (hs_ok, tp_ok)
+    # the verdict says what it rests on
+    last = full[-1][1]
+    assert "sea, H_s" in last.reason and "P(3 h)" in last.reason or "P(trough" in last.reason
+    # and the standard record's basis came with its extremes, counted by simulation
+    ss = full[-1][0]
+    assert ss.extremes.method == "simulation" and ss.extremes.realizations == 500
+    assert ss.probability_source == "static_criterion"
+
+
+def test_random_sea_levels_follow_the_probability_thresholds():
+    src = IrregularHeave(hs_m=8.0, tp_s=12.0, gamma=3.3, seed=12)
+    pipe, h, out = run_hour(src, duration_s=1300.0)
+    ss = [o for o in out if isinstance(o, SeaState)][-1]
+    policy = AlarmPolicy()
+    est = [o for o in out if isinstance(o, HeaveEstimate)][-1]
+
+    def level(p):
+        e = replace(ss.extremes, probability_in_horizon=p)
+        return judge(policy, PARAMS.yield_stress_pa, ss.stamp_s, est, None, None,
+                     sea_state=replace(ss, extremes=e), last_heave_s=ss.stamp_s)
+
+    assert level(0.001).level == AlarmLevel.OK
+    assert level(0.02).level == AlarmLevel.WARN
+    v = level(0.5)
+    assert v.level == AlarmLevel.ALARM
+    assert v.regime in (Regime.SUBCRITICAL_LOCAL_BUCKLING, Regime.SUPERCRITICAL_LOCAL_BUCKLING)
+    with pytest.raises(ValueError, match="warn_probability"):
+        AlarmPolicy(warn_probability=0.5, alarm_probability=0.1)
+
+
+def test_a_sea_state_change_mid_record_is_judged_on_the_more_severe_trend_provisionally():
+    from riser_monitor.monitor.synthetic import StormHeave, StormKnot
+    storm = StormHeave(knots=(StormKnot(0.0, 4.0, 12.0), StormKnot(1500.0, 4.0, 12.0),
+                              StormKnot(2100.0, 14.0, 14.0)), seed=21)
+    pipe, h, out = run_hour(storm, duration_s=2400.0)
+    ss = [o for o in out if isinstance(o, SeaState)]
+    al = [o for o in out if isinstance(o, AlarmOutput)]
+    changing = [(s, a) for s, a in zip(ss, al) if s.changing and s.trend_hs_m > s.hs_upper_m]
+    assert changing
+    s, a = changing[0]
+    assert s.basis_provisional and "provisional" in a.reason
+    # the calm sea was OK; the growing one is judged at least as severe as the old record
+    assert al[-1].level >= AlarmLevel.WARN
+
+
+# ---- harmonic heave: exactly today's verdicts ----------------------------------------------
+@pytest.mark.parametrize("a, omega, regime, level", [
+    (0.5, 1.0, Regime.STABLE, AlarmLevel.OK),
+    (3.0, 1.6, Regime.PARAMETRIC_RESONANCE, AlarmLevel.WARN),
+    (4.5, 1.5, Regime.SUPERCRITICAL_LOCAL_BUCKLING, AlarmLevel.ALARM),
+])
+def test_harmonic_heave_is_classified_harmonic_and_judged_as_before(a, omega, regime, level):
+    cfg = config(estimate_period_s=2.0)
+    pipe = MonitorPipeline(PARAMS, cfg)
+    src = HarmonicHeave(amplitude_m=a, frequency_rad_s=omega, noise_std_m=0.02, seed=1)
+    t = np.arange(0.0, 300.0, 0.2)
+    out = pipe.run(t, src.sample(t))
+    ss = [o for o in out if isinstance(o, SeaState)]
+    al = [o for o in out if isinstance(o, AlarmOutput)]
+    judged = [(s, x) for s, x in zip(ss, al) if x.level != AlarmLevel.STALE]
+    # a harmonic sea is recognised on the trend window: a verdict within about a minute
+    assert judged and judged[0][1].stamp_s <= 75.0
+    assert all(s.heave_class == HeaveClass.HARMONIC for s, _ in judged)
+    assert al[-1].level == level and al[-1].regime == regime
+    # the verdict is the one the chain gave before sea-state estimation (no sea state)
+    alarm = pipe.alarm
+    with_ss = judge(alarm.policy, alarm.yield_stress_pa, al[-1].stamp_s, alarm.estimate,
+                    alarm.stability, alarm.state, alarm.simulated_stress_pa(),
+                    alarm.last_heave_s, sea_state=alarm.sea_state)
+    without = judge(alarm.policy, alarm.yield_stress_pa, al[-1].stamp_s, alarm.estimate,
+                    alarm.stability, alarm.state, alarm.simulated_stress_pa(),
+                    alarm.last_heave_s, sea_state=None)
+    assert with_ss == without
+    assert alarm.stability.amplitude_m == alarm.estimate.amplitude_m
