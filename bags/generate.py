@@ -194,7 +194,7 @@ def run(scenario: Scenario, out_dir: Path, *, heave_only: bool, step_s: float, r
         # discovery before the clock starts: the recorder subscribes once publishers exist
         publish_clock(EPOCH_S)
         t_disc = time.monotonic() + 15.0
-        want = 1 if heave_only else 6     # the suite's topics and riser/config
+        want = 1 if heave_only else 7     # the suite's topics (heave/sea_state too) and riser/config
         while len(recorder.recorded_topics) < want and time.monotonic() < t_disc:
             ex.spin_once(timeout_sec=0.05)
         for _ in range(20):
