@@ -25,18 +25,10 @@ from riser_monitor.bag.offline import analyze_bag  # noqa: E402
 from riser_monitor.bag.reader import BagReader  # noqa: E402
 from test_config_once import SHIPPED  # noqa: E402
 from test_nodes import HeaveFeeder  # noqa: E402
+from test_offline_analysis import transitions  # noqa: E402
 
 T0_S = 1_767_225_600.0
 SUITE = ("monitor", "heave_estimator", "stability", "simulator", "alarm")
-
-
-def transitions(levels):
-    out, last = [], None
-    for t, level, regime in levels:
-        if (level, regime) != last:
-            out.append((t, (level, regime)))
-            last = (level, regime)
-    return out
 
 
 def live_alarms(bag):
