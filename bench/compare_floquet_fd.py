@@ -16,6 +16,9 @@ to 400 periods, no verdict stop).  Checks, on the 0.1 rad/s x 0.25 m sub-grid of
 * ``low``:  ``--sample`` random modal cells below a_cr against the reference;
 * ``s800``: ``--s800`` random FD cells against the reference at S = 800.
 
+``--reference power --scheme verlet4``: the reference is the linearized fourth-order operator of
+the nonlinear simulator's default scheme (the maps' FD cells use the second-order one).
+
 Prints every disagreement with both multipliers and a summary per panel and check.
 
     PYTHONPATH=riser_monitor .venv/bin/python bench/compare_floquet_fd.py [--checks fd high low s800]
@@ -51,6 +54,9 @@ def main(argv=None) -> int:
     ap.add_argument("--map-dir", type=Path, default=None)
     ap.add_argument("--a1", type=float, nargs="+", default=[6.75e3, 13.5e3, 27.0e3])
     ap.add_argument("--reference", choices=["eigen", "power"], default="eigen")
+    ap.add_argument("--scheme", default=None,
+                    help="with --reference power: the simulator scheme of the reference (e.g. verlet4, the "
+                         "fourth-order operator of the nonlinear simulator; default the FD check's verlet)")
     args = ap.parse_args(argv)
     rng = np.random.default_rng(0)
     for a1 in args.a1:
@@ -87,7 +93,8 @@ def main(argv=None) -> int:
                 if args.reference == "eigen":
                     r = fd_leading_multipliers(p, om, a, segments, cfl=cfl, design_heave_m=heave)
                 else:
-                    r = fd_max_multiplier(p, om, a, segments, cfl=cfl, design_heave_m=heave)
+                    r = fd_max_multiplier(p, om, a, segments, cfl=cfl, design_heave_m=heave,
+                                          **({"scheme": args.scheme} if args.scheme else {}))
                 ref_converged = getattr(r, "converged", True)
                 mine = float(v["max_multiplier"][i, j])
                 if check == "fd" and abs(r.max_multiplier / mine - 1.0) > worst:

@@ -38,7 +38,10 @@ def test_subcritical_local_buckling_sends_distinct_pulses_and_exceeds_yield(case
     assert r.silent_fraction_09 > 0.5           # near-zero deflection between pulses at 0.9 L
     assert r.max_deflection_depth_m > 0.95 * P.length_m   # buckling at the sea bed
     assert r.stress_utilization > 1.0           # beyond the yield stress 3.8e8 Pa
-    assert not r.validity_exceeded_in_equilibrium
+    # resolved (fourth-order operator; issue 12), the pulses reach the small-rotation limit
+    # (dw/dz)^2 = 0.2 of section 4.1: 0.19-0.21 in successive windows at S = 400 and 800
+    # (second order: 0.05-0.08 at S = 400, 0.17-0.20 at S = 1600); docs/physics-nonlinear.md s. 9
+    assert 0.15 < r.max_slope_squared_equilibrium < 0.3
 
 
 def test_supercritical_local_buckling_never_returns_to_rest_and_stresses_far_more(cases):
@@ -184,6 +187,24 @@ def test_extensible_decaying_pulse_train_is_not_taken_for_a_settled_one():
     on 2 windows per block the irregular, still decaying train "settled" at 440 s as a 0.048 m
     sub-critical train; with >= 4 windows per block and the trend test it decays to rest
     (stable, < 1e-3 m after ~3000 s, as the pre-issue-12 shipped map had it)."""
-    r = dynamic_equilibrium(P.replace(tension_model="extensible"), 0.6, 4.25, segments=400)
+    r = dynamic_equilibrium(P.replace(tension_model="extensible"), 0.6, 4.25, segments=400, scheme="verlet")
     assert r.regime is Regime.STABLE
     assert r.decayed and r.simulated_s > 2000.0 and r.max_deflection_m < 1e-3
+
+
+def test_extensible_train_that_lasts_with_the_fourth_order_operator_is_reported_at_its_long_run_level():
+    """The same point with the default fourth-order operator (issue 12) does not decay: 250-s window
+    maxima 0.1774 m (S = 400) and 0.1778 m (S = 800), unchanged to 4 digits from 1000 s to 6000 s;
+    the second-order operator at S = 400 (test above) is what decayed.  The detector reports the
+    train within 2 % of a 6000-s direct run."""
+    from riser_monitor.physics.nonlinear.fdm import RiserSimulator
+    pe = P.replace(tension_model="extensible")
+    r = dynamic_equilibrium(pe, 0.6, 4.25, segments=400)
+    assert r.regime is Regime.SUBCRITICAL_LOCAL_BUCKLING
+    assert r.settled and not r.decayed
+    sim = RiserSimulator(pe, 400)
+    h = lambda t: 4.25 * np.sin(0.6 * t)  # noqa: E731
+    sim.advance(5000.0, h)
+    sim.reset_peaks()
+    sim.advance(1000.0, h)
+    assert r.max_deflection_m == pytest.approx(sim.peak_deflection_m, rel=0.02)

@@ -9,9 +9,12 @@ from scipy.integrate import solve_ivp
 
 from riser_monitor.physics.nonlinear.fdm import (RiserSimulator, Discretization, reference_acceleration,
                                        reference_rhs)
+from riser_monitor.physics.nonlinear.fourth_order import reference_acceleration4
 from riser_monitor.physics.model.params import RiserParams
 
 P = RiserParams()
+#: (scheme, its readable force): the paper's second-order differences and the default fourth-order ones
+SCHEMES_WITH_FORCE = [("verlet", reference_acceleration), ("verlet4", reference_acceleration4)]
 
 
 def harmonic(a, om):
@@ -26,16 +29,17 @@ def test_discrete_natural_frequencies_match_the_papers_first_and_tenth():
     assert freqs[9] == pytest.approx(1.38, rel=5e-3)
 
 
-def test_compiled_kernel_equals_the_python_kernel_and_the_readable_force():
-    sims = [RiserSimulator(P, 40, scheme=s) for s in ("verlet", "verlet_python")]
+@pytest.mark.parametrize("scheme, force", SCHEMES_WITH_FORCE)
+def test_compiled_kernel_equals_the_python_kernel_and_the_readable_force(scheme, force):
+    sims = [RiserSimulator(P, 40, scheme=s) for s in (scheme, scheme + "_python")]
     for s in sims:
         s.advance(s.dt_s * 60, harmonic(4.5, 1.5))
     np.testing.assert_allclose(sims[0].deflection_m, sims[1].deflection_m, rtol=0, atol=1e-12)
     np.testing.assert_allclose(sims[0].velocity_m_s, sims[1].velocity_m_s, rtol=0, atol=1e-12)
     # the kernel's force: one step from rest equals w + dt^2/2 a(w) (no drag at v = 0)
-    s = RiserSimulator(P, 40)
+    s = RiserSimulator(P, 40, scheme=scheme)
     w0 = s.deflection_m
-    a0 = reference_acceleration(s.disc, w0, s.disc.tension_half_n(np.zeros(0), 0.0))
+    a0 = force(s.disc, w0, s.disc.tension_half_n(np.zeros(0), 0.0))
     s.advance(s.dt_s, 0.0)
     np.testing.assert_allclose(s.deflection_m, w0 + 0.5 * s.dt_s**2 * a0, rtol=1e-12, atol=1e-15)
 
@@ -83,57 +87,60 @@ def test_readable_force_is_the_hinged_string_beam_operator_on_a_sine():
     np.testing.assert_allclose(reference_acceleration(d, w, T), exact, rtol=0, atol=1e-5 * np.max(abs(exact)))  # O(dz^2): 1.3e-6
 
 
+@pytest.mark.parametrize("scheme, force", SCHEMES_WITH_FORCE)
 @pytest.mark.parametrize("omega, amp", [(1.6, 3.0), (0.2, 4.5), (1.5, 4.5)])
-def test_max_deflection_agrees_with_dop853_within_1_percent(omega, amp):
+def test_max_deflection_agrees_with_dop853_within_1_percent(omega, amp, scheme, force):
     """Reference: scipy DOP853 (rtol 1e-9) on the same semi-discrete system, S = 400.
 
     Maximum |w| over the riser in the window 50-90 s (after the initial 20 m of eq. 20
     has gone; the 0.2 rad/s case includes a local-buckling event in compression)."""
     S, t1, t2 = 400, 50.0, 90.0
     h = harmonic(amp, omega)
-    sim = RiserSimulator(P, S)
+    sim = RiserSimulator(P, S, scheme=scheme)
     sim.advance(t1, h)
     sim.reset_peaks()
     sim.advance(t2 - t1, h)
     n = S - 1
-    sim2 = RiserSimulator(P, S)
+    sim2 = RiserSimulator(P, S, scheme=scheme)
     y0 = np.concatenate([sim2.deflection_m[1:S], np.zeros(n)])
-    sol = solve_ivp(reference_rhs(sim2.disc, h), (0, t2), y0, method="DOP853", rtol=1e-9, atol=1e-9,
+    sol = solve_ivp(reference_rhs(sim2.disc, h, force), (0, t2), y0, method="DOP853", rtol=1e-9, atol=1e-9,
                     t_eval=np.arange(t1, t2, 0.005))
     ref = np.max(np.abs(sol.y[:n]))
     assert sim.peak_deflection_m == pytest.approx(ref, rel=0.01)
 
 
-def test_time_stepping_is_second_order():
+@pytest.mark.parametrize("scheme, force", SCHEMES_WITH_FORCE)
+def test_time_stepping_is_second_order(scheme, force):
     """Errors against DOP853 fall 4x per halving of dt (measured order 1.8-2.2)."""
     S, T = 60, 20.0
     h = harmonic(4.5, 1.5)
-    base = RiserSimulator(P, S)
+    base = RiserSimulator(P, S, scheme=scheme)
     y0 = np.concatenate([base.deflection_m[1:S], np.zeros(S - 1)])
-    sol = solve_ivp(reference_rhs(base.disc, h), (0, T), y0, method="DOP853", rtol=1e-12, atol=1e-12)
+    sol = solve_ivp(reference_rhs(base.disc, h, force), (0, T), y0, method="DOP853", rtol=1e-12, atol=1e-12)
     ref = sol.y[:S - 1, -1]
     errs = []
     for dt in (base.dt_s, base.dt_s / 2, base.dt_s / 4):
-        s = RiserSimulator(P, S, dt_s=dt)
+        s = RiserSimulator(P, S, scheme=scheme, dt_s=dt)
         s.advance(T, h)
         errs.append(np.max(np.abs(s.deflection_m[1:S] - ref)))
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
     assert np.all((orders > 1.8) & (orders < 2.2)), orders
 
 
-def test_extensible_axial_states_are_integrated_exactly_beside_the_riser():
+@pytest.mark.parametrize("scheme, force", SCHEMES_WITH_FORCE)
+def test_extensible_axial_states_are_integrated_exactly_beside_the_riser(scheme, force):
     """Tension from the extensible model's state space (axial modes 3.5-24 rad/s):
     the simulator, whose step is set by the bending term only, matches DOP853."""
     pe = P.replace(tension_model="extensible")
     S, T = 100, 60.0
     h = harmonic(3.0, 1.6)
-    sim = RiserSimulator(pe, S)
+    sim = RiserSimulator(pe, S, scheme=scheme)
     assert sim.disc.n_axial_states > 0
     sim.advance(T, h)
-    ref0 = RiserSimulator(pe, S)
+    ref0 = RiserSimulator(pe, S, scheme=scheme)
     ns = ref0.disc.n_axial_states
     y0 = np.concatenate([ref0.deflection_m[1:S], np.zeros(S - 1), np.zeros(ns)])
-    sol = solve_ivp(reference_rhs(ref0.disc, h), (0, T), y0, method="DOP853", rtol=1e-10, atol=1e-10)
+    sol = solve_ivp(reference_rhs(ref0.disc, h, force), (0, T), y0, method="DOP853", rtol=1e-10, atol=1e-10)
     w_ref = sol.y[:S - 1, -1]
     # O(dt^2) of the transverse scheme on a growing resonance (a = 3 m, 1.6 rad/s reaches ~0.94 m
     # with the extensible riser): measured 4.7e-3 at the default step, 1.2e-3 at half of it

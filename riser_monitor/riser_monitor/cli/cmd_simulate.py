@@ -19,6 +19,7 @@ import numpy as np
 
 from riser_monitor.cli import common
 from riser_monitor.cli._stability_common import checked_tension_model
+from riser_monitor.physics.nonlinear.scheme_names import DEFAULT_SCHEME, PUBLIC_SCHEMES
 
 
 def add_parser(subparsers):
@@ -28,8 +29,9 @@ def add_parser(subparsers):
     p.add_argument("--amplitude", type=float, default=None, help="heave amplitude a [m]")
     p.add_argument("--a1", type=float, default=None, help="linear drag constant A1 (default 13.5e3)")
     p.add_argument("--segments", type=int, default=400, help="finite-difference segments S (default 400)")
-    p.add_argument("--scheme", default="verlet", choices=("verlet", "graded", "implicit"),
-                   help="time-stepping scheme and grid (docs/physics-nonlinear.md section 3a; default verlet)")
+    p.add_argument("--scheme", default=DEFAULT_SCHEME, choices=PUBLIC_SCHEMES,
+                   help="finite-difference scheme and grid (docs/physics-nonlinear.md sections 3a, 3b; "
+                        f"default {DEFAULT_SCHEME}: fourth-order differences; verlet: the paper's second order)")
     p.add_argument("--duration", type=float, default=None,
                    help="harmonic: max simulated time [s] (settling stops earlier); "
                         "heave file: simulate only the first DURATION s of the record")
@@ -134,7 +136,7 @@ def _run(parser, args, params) -> int:
     tu = np.linspace(ts[0], ts[-1], max(16, ts.size))
     om_h = dominant_frequency(tu, np.interp(tu, t, h))
     a_eq = float(max(0.0, -np.min(hs)))
-    bc = buckling_check(params, om_h if math.isfinite(om_h) else 1.0, a_eq, args.segments)
+    bc = buckling_check(params, om_h if math.isfinite(om_h) else 1.0, a_eq, args.segments, args.scheme)
     peak = sim.peak_deflection_m
     wz = sim.tension_work_profile_j_m * sim.disc.segment_lengths_m          # J per segment
     zone = bc.compression_zone_mask(sim.disc.z_half_m)

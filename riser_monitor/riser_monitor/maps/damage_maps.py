@@ -42,6 +42,7 @@ import numpy as np
 
 from ..monitor.fatigue import HISTOGRAM_EDGES_PA, FatigueConfig, FatigueStage
 from ..physics.model.params import RiserParams
+from ..physics.nonlinear.scheme_names import DEFAULT_SCHEME
 from ..physics.nonlinear.ensemble import (JonswapHeaveSpectrum, heave_coefficients,
                                           realization_seed, synthesize_heave)
 from ..physics.nonlinear.fdm import (DEFAULT_INITIAL_AMPLITUDE, VALIDITY_SLOPE_SQUARED,
@@ -100,7 +101,7 @@ class DamageMapConfig:
 
     def metadata(self) -> dict:
         f = self.fatigue
-        return {"segments": int(self.segments), "stations": int(self.stations),
+        return {"segments": int(self.segments), "scheme": DEFAULT_SCHEME, "stations": int(self.stations),
                 "sn_curve": f.sn_curve, "scf": float(f.scf), "thickness_m": float(f.thickness_m),
                 "mean_stress": f.mean_stress, "design_fatigue_factor": float(f.design_fatigue_factor),
                 "sample_period_s": float(f.sample_period_s)}

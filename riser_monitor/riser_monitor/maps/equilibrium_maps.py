@@ -22,6 +22,7 @@ import numpy as np
 
 from ..physics.nonlinear.equilibrium import (DEFAULT_MAX_DURATION_S, MIN_NOISE_WINDOWS, SETTLING_RULE,
                                              SETTLING_RULE_VERSION, dynamic_equilibrium)
+from ..physics.nonlinear.fdm import DEFAULT_SCHEME, SCHEMES
 from .store import GridMap, MapMismatchError, load_for_riser
 from .catalogue import find_maps, shipped_listing
 from ..physics.model.params import RiserParams
@@ -57,10 +58,10 @@ def default_map_path(params: RiserParams, segments: int) -> Path:
 
 
 def _point(job):
-    i, j, params, omega, amp, segments, max_duration_s = job
+    i, j, params, omega, amp, segments, max_duration_s, scheme = job
     t = time.perf_counter()
     r = dynamic_equilibrium(params, float(omega), float(amp), segments=segments,
-                            max_duration_s=max_duration_s)
+                            max_duration_s=max_duration_s, scheme=scheme)
     s = r.summary()
     out = {name: s[name] if name != "regime" else int(r.regime) for name in VARIABLES}
     return i, j, out, time.perf_counter() - t
@@ -68,8 +69,10 @@ def _point(job):
 
 def equilibrium_map(params: RiserParams, omega_grid=PAPER_OMEGA_GRID, amplitude_grid=PAPER_AMPLITUDE_GRID,
                     segments: int = 400, workers: int = 2, progress: bool = True,
-                    max_duration_s: float = DEFAULT_MAX_DURATION_S) -> GridMap:
+                    max_duration_s: float = DEFAULT_MAX_DURATION_S, scheme: str = DEFAULT_SCHEME) -> GridMap:
     """Compute the equilibrium map (parallel over ``workers`` processes; progress on stderr)."""
+    if scheme not in SCHEMES:
+        raise ValueError(f"scheme must be one of {sorted(SCHEMES)}, got {scheme!r}")
     om = np.asarray(omega_grid, dtype=float)
     am = np.asarray(amplitude_grid, dtype=float)
     if om.ndim != 1 or am.ndim != 1 or om.size < 2 or am.size < 2:
@@ -78,7 +81,7 @@ def equilibrium_map(params: RiserParams, omega_grid=PAPER_OMEGA_GRID, amplitude_
         raise ValueError("omega_grid must be > 0 and amplitude_grid >= 0")
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers!r}")
-    jobs = [(i, j, params, om[i], am[j], int(segments), float(max_duration_s))
+    jobs = [(i, j, params, om[i], am[j], int(segments), float(max_duration_s), scheme)
             for i in range(om.size) for j in range(am.size)]
     # expensive points (large a, low Omega: long windows, long settling) first for load balance
     jobs.sort(key=lambda jb: (-jb[4], jb[3]))
@@ -87,7 +90,7 @@ def equilibrium_map(params: RiserParams, omega_grid=PAPER_OMEGA_GRID, amplitude_
     t0 = time.perf_counter()
     cpu = 0.0
     from ..physics.nonlinear.fdm import compile_kernel
-    compile_kernel()  # compile / fill the numba cache once, before the workers load it
+    compile_kernel(scheme)  # compile / fill the numba cache once, before the workers load it
     if workers == 1:
         results = map(_point, jobs)
         pool = None
@@ -113,7 +116,7 @@ def equilibrium_map(params: RiserParams, omega_grid=PAPER_OMEGA_GRID, amplitude_
         print(file=sys.stderr)
     wall = time.perf_counter() - t0
     return GridMap(kind="equilibrium", omega_rad_s=om, amplitude_m=am, variables=data, params=params,
-                   metadata={"segments": int(segments), "scheme": "verlet", "cfl": _CFL,
+                   metadata={"segments": int(segments), "scheme": scheme, "cfl": _CFL,
                              "max_duration_s": float(max_duration_s),
                              "initial_amplitude_eta": 0.01,
                              "settling": SETTLING_RULE, "settling_rule_version": SETTLING_RULE_VERSION,

@@ -32,6 +32,7 @@ import numpy as np
 
 from ..physics.model.params import RiserParams
 from ..physics.nonlinear.classify import RegimeCriteria
+from ..physics.nonlinear.scheme_names import DEFAULT_SCHEME
 from ..physics.nonlinear.ensemble import (
     DEFAULT_ENSEMBLE_INITIAL_AMPLITUDE, QUANTILES, EnsembleSetup, JonswapHeaveSpectrum, run_realization,
     summarize)
@@ -123,7 +124,7 @@ class SeaMapConfig:
         meta = {"format": FORMAT, "spectrum_family": JonswapHeaveSpectrum.family, "gamma": float(self.gamma),
                 "realizations": int(self.realizations), "horizon_s": float(self.horizon_s),
                 "segments": int(self.segments), "seed": int(self.seed),
-                "initial_amplitude_eta": float(self.initial_amplitude), "scheme": "verlet",
+                "initial_amplitude_eta": float(self.initial_amplitude), "scheme": DEFAULT_SCHEME,
                 "seeding": "SeedSequence((seed, cell, realization)), cell = i_hs * n_tp + i_tp",
                 "heave": "JONSWAP heave spectrum by heave Hs, Tp; random phases; positive up",
                 "criteria": json.dumps({"decay_tol_m": c.decay_tol_m, "work_share_min": c.work_share_min,

@@ -61,20 +61,27 @@ class FdFloquetResult:
     stable: bool              # max_multiplier <= 1
 
 
+#: The FD Floquet check runs the paper's second-order operator (its compiled linear kernel,
+#: ``_advance_period``, is that scheme's); its verdicts were checked against S = 800 and against
+#: the fourth-order operator of the default simulator scheme (docs/physics-stability.md section 5).
+FD_FLOQUET_SCHEME = "verlet"
+
+
 def fd_max_multiplier(params: RiserParams, omega_rad_s: float, amplitude_m: float,
                       segments: int = 400, *, block: int = 6, rtol: float = 1e-3,
                       max_periods: int = 400, seed: int = 0, cfl: float = 0.5,
-                      design_heave_m: float | None = None) -> FdFloquetResult:
+                      design_heave_m: float | None = None, scheme: str = FD_FLOQUET_SCHEME) -> FdFloquetResult:
     """|mu|max of the linearized (A2 = 0) finite-difference system by power iteration.
 
-    ``cfl``, ``design_heave_m``: the simulator's step rule (``RiserSimulator``)."""
+    ``cfl``, ``design_heave_m``: the simulator's step rule (``RiserSimulator``); ``scheme``: its
+    spatial operator (default the second-order one of the compiled kernels below)."""
     if not (math.isfinite(omega_rad_s) and omega_rad_s > 0):
         raise ValueError(f"omega_rad_s must be finite and > 0, got {omega_rad_s!r}")
     if not (math.isfinite(amplitude_m) and amplitude_m >= 0):
         raise ValueError(f"amplitude_m must be finite and >= 0, got {amplitude_m!r}")
     if block < 1 or max_periods < 2 * block:
         raise ValueError(f"need block >= 1 and max_periods >= 2 block, got {block}, {max_periods}")
-    sim = RiserSimulator(params.replace(a2=0.0), segments, initial_amplitude=0.0, cfl=cfl,
+    sim = RiserSimulator(params.replace(a2=0.0), segments, scheme=scheme, initial_amplitude=0.0, cfl=cfl,
                          design_heave_m=design_heave_m)
     rng = np.random.default_rng(seed)
     S = sim.segments
@@ -293,7 +300,7 @@ class _LinearScheme:
 
     @classmethod
     def build(cls, params, omega_rad_s, amplitude_max_m, segments, cfl, design_heave_m, seed, who):
-        sim = RiserSimulator(params.replace(a2=0.0), segments, initial_amplitude=0.0, cfl=cfl,
+        sim = RiserSimulator(params.replace(a2=0.0), segments, scheme=FD_FLOQUET_SCHEME, initial_amplitude=0.0, cfl=cfl,
                              design_heave_m=design_heave_m)
         d = sim.disc
         if d.n_axial_states:

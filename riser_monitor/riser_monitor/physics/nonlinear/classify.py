@@ -40,7 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import eigvals_banded
 
-from .fdm import Discretization
+from .fdm import Discretization, discretization_for
 from ..model.params import RiserParams
 from ..model.regime import Regime
 from ..model.tension import tension_model_for
@@ -90,13 +90,14 @@ class BucklingCheck:
 
 
 def buckling_check(params: RiserParams, omega_rad_s: float, amplitude_m: float,
-                   segments: int = 400) -> BucklingCheck:
+                   segments: int = 400, scheme: str | None = None) -> BucklingCheck:
     """Frozen-tension check for h = a sin(Omega t) with T_d = k a g(z, Omega) sin(Omega t).
 
     ``g`` from the tension seam (``harmonic_shape``); both extremes sin = -1 (set-down for
     g > 0) and sin = +1 are checked, so a model with a phase-reversed g is covered as well.
+    The operator is that of ``scheme`` (``fdm.discretization_for``; default: the default scheme's).
     """
-    disc = Discretization.build(params, segments)
+    disc = discretization_for(params, segments, scheme)
     model = tension_model_for(params)
     g = np.asarray(model.harmonic_shape(disc.z_half_m, omega_rad_s), dtype=float)
     amp = params.k_n_m * amplitude_m * g

@@ -60,7 +60,8 @@ import numpy as np
 from scipy.linalg import eig_banded
 
 from .classify import RegimeCriteria, buckling_check, classify_regime, silent_fraction
-from .fdm import DEFAULT_INITIAL_AMPLITUDE, VALIDITY_SLOPE_SQUARED, Discretization, RiserSimulator
+from .fdm import (DEFAULT_INITIAL_AMPLITUDE, DEFAULT_SCHEME, VALIDITY_SLOPE_SQUARED, Discretization,
+                  RiserSimulator)
 from ..model.params import RiserParams
 from ..model.regime import Regime
 from ..linear import floquet
@@ -290,7 +291,7 @@ def dynamic_equilibrium(params: RiserParams, omega_rad_s: float, amplitude_m: fl
                         span_time_constants: float = 2.0, min_span_s: float = 300.0,
                         noise_z: float = 2.0, settle_blocks: int = 3,
                         n_modes: int = DEFAULT_MODES, criteria: RegimeCriteria = RegimeCriteria(),
-                        scheme: str = "verlet", cfl: float = 0.5,
+                        scheme: str = DEFAULT_SCHEME, cfl: float = 0.5,
                         initial_amplitude: float = DEFAULT_INITIAL_AMPLITUDE) -> EquilibriumResult:
     """Run h = a sin(Omega t) until the dynamic equilibrium is reached (module docstring)."""
     for name, v in (("omega_rad_s", omega_rad_s), ("amplitude_m", amplitude_m),
@@ -306,7 +307,7 @@ def dynamic_equilibrium(params: RiserParams, omega_rad_s: float, amplitude_m: fl
     if not (span_time_constants > 0 and settle_rtol > 0 and settle_blocks >= 2):
         raise ValueError("span_time_constants and settle_rtol must be > 0, settle_blocks >= 2")
     sim = RiserSimulator(params, segments, scheme=scheme, cfl=cfl, initial_amplitude=initial_amplitude)
-    bc = buckling_check(params, float(omega_rad_s), float(amplitude_m), segments)
+    bc = buckling_check(params, float(omega_rad_s), float(amplitude_m), segments, scheme)
     ts_slow = slow_time_scale(params, float(omega_rad_s), float(amplitude_m),
                               bc.statically_unstable_at_set_down)
     span = max(min_span_s, span_time_constants * ts_slow.slow_time_s)

@@ -21,7 +21,12 @@ z_j = j dz, one dummy node at each end):
 The semi-discrete system is  w'' = a(w, t) - c w' - q |w'| w'  with  c = mu A1 / M  and
 q = rho_f D_o A2 / (2 M), and ``a`` symmetric-operator linear in w.
 
-Time stepping, scheme ``"verlet"`` (default): Strang splitting of the drag from the
+Scheme ``"verlet4"`` (``DEFAULT_SCHEME``, module ``fourth_order``) keeps everything below but
+the stencils, which are of fourth order (the sub-critical buckling stress converges at S = 400
+with them and not with these; issue 12).  Scheme ``"verlet"`` is the paper's second-order
+discretization described here, kept as the reference.
+
+Time stepping, scheme ``"verlet"``: Strang splitting of the drag from the
 conservative part,
 
     D(dt/2) o V(dt) o D(dt/2),
@@ -62,6 +67,7 @@ from scipy.linalg import expm
 from ..model.params import RiserParams
 from ..model.registry import registrar
 from ..model.tension import tension_model_for
+from .scheme_names import DEFAULT_SCHEME, PUBLIC_SCHEMES  # noqa: F401  (re-exported)
 from .imperfection import DEFAULT_INITIAL_SHAPE, initial_shape_values, parse_initial_shape
 
 try:  # numba is optional: the numpy scheme gives the same numbers, slower
@@ -183,6 +189,17 @@ class Discretization:
         ab[1, 1:] = off1
         ab[0, 2:] = off2
         return ab
+
+
+def discretization_for(params: RiserParams, segments: int, scheme: str | None = None) -> "Discretization":
+    """The uniform-grid operator of ``scheme`` (default ``DEFAULT_SCHEME``): what the frozen-tension
+    checks (static buckling, modes) use beside that scheme's simulator.  Graded schemes get the
+    uniform second-order grid (their own grid needs a GradedGrid)."""
+    name = DEFAULT_SCHEME if scheme is None else scheme
+    if name not in SCHEMES:
+        raise ValueError(f"scheme must be one of {sorted(SCHEMES)}, got {scheme!r}")
+    cls = getattr(getattr(SCHEMES[name], "simulator", None), "discretization", Discretization)
+    return cls.build(params, segments)
 
 
 def reference_acceleration(disc: Discretization, w: np.ndarray, tension_half_n: np.ndarray) -> np.ndarray:
@@ -779,16 +796,19 @@ class RiserSimulator:
     default step, a difference of the scheme's O(dt^2) error).
     """
 
-    def __new__(cls, params=None, segments=400, scheme="verlet", *args, **kwargs):
+    #: the grid and operator class of this simulator (a scheme's simulator may bring its own)
+    discretization = Discretization
+
+    def __new__(cls, params=None, segments=400, scheme=DEFAULT_SCHEME, *args, **kwargs):
         # the scheme's simulator class (a graded-grid scheme has its own grid and read-outs)
         target = getattr(SCHEMES.get(scheme), "simulator", cls)
         return super().__new__(target if issubclass(target, cls) else cls)
 
-    def __init__(self, params: RiserParams, segments: int = 400, scheme: str = "verlet",
+    def __init__(self, params: RiserParams, segments: int = 400, scheme: str = DEFAULT_SCHEME,
                  initial_amplitude: float = DEFAULT_INITIAL_AMPLITUDE, *, dt_s: float | None = None,
                  cfl: float = 0.5, design_heave_m: float | None = None,
                  initial_shape: str = DEFAULT_INITIAL_SHAPE):
-        if scheme not in SCHEMES or getattr(SCHEMES[scheme], "simulator", RiserSimulator) is not RiserSimulator:
+        if scheme not in SCHEMES or getattr(SCHEMES[scheme], "simulator", RiserSimulator) is not type(self):
             raise ValueError(f"scheme must be one of {sorted(SCHEMES)}, got {scheme!r}")
         if not (0.0 < cfl <= 0.95):
             raise ValueError(f"cfl must be in (0, 0.95], got {cfl!r}")
@@ -797,7 +817,7 @@ class RiserSimulator:
         self.params = params
         self.scheme = scheme
         self._kernel = SCHEMES[scheme].kernel
-        self.disc = Discretization.build(params, segments)
+        self.disc = type(self).discretization.build(params, segments)
         self.initial_amplitude = float(initial_amplitude)
         parse_initial_shape(initial_shape)
         self.initial_shape = initial_shape
@@ -1127,10 +1147,11 @@ class RiserSimulator:
         return self.params.static_tension_n(self.disc.z_m) + self.dynamic_tension_n
 
 
-def compile_kernel() -> float:
-    """Compile (or load from cache) the numba kernel; returns the seconds it took."""
+def compile_kernel(scheme: str | None = None) -> float:
+    """Compile (or load from cache) the numba kernel of ``scheme`` (default: the default
+    scheme's); returns the seconds it took."""
     t = time.perf_counter()
-    sim = RiserSimulator(RiserParams(), segments=8)
+    sim = RiserSimulator(RiserParams(), segments=8, scheme=DEFAULT_SCHEME if scheme is None else scheme)
     sim.advance(sim.dt_s * 2, 0.0)
     return time.perf_counter() - t
 
@@ -1140,3 +1161,4 @@ VerletReferenceScheme.simulator = RiserSimulator
 VerletPythonScheme.simulator = RiserSimulator
 
 from . import graded as _graded  # noqa: E402,F401  (registers the "graded" schemes)
+from . import fourth_order as _fourth_order  # noqa: E402,F401  (registers "verlet4", the default)
