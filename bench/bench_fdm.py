@@ -2,9 +2,9 @@
 
 All in one process, CPU seconds of this process (``time.process_time``: on the shared machine the
 wall clock measures the other sessions' load as much as the code), medians of ``--repeats``:
-the shipped kernel (scheme ``"verlet"``, S = 400, the live monitor's and the map generators'
-simulator) against the kernel before issue 12's speed work (``"verlet_reference"``, kept
-byte for byte) at S = 400 and 800 and in 0.1 s / 1 s chunks, with the max |w| and peak-stress
+the shipped kernel (scheme ``"verlet4"``, fourth-order differences, S = 400, the live monitor's
+and the map generators' simulator since issue 12) against the second-order kernel (``"verlet"``)
+and that kernel before issue 12's speed work (``"verlet_reference"``, kept byte for byte) at S = 400 and 800 and in 0.1 s / 1 s chunks, with the max |w| and peak-stress
 difference between them; scipy.integrate.solve_ivp (RK45, rtol 1e-6, atol 1e-6) on the same
 semi-discrete system (``fdm.reference_rhs``), S = 400, a short run; a profile of the step by parts
 (each loop of both kernels timed alone, ns per cell per step); the numba compile/cache-load time;
@@ -67,9 +67,10 @@ def main(argv=None) -> int:
     speeds = bench_kernels(args, p, h)
     ivp_x = bench_solve_ivp(args, p, h)
     print(f"solve_ivp RK45 rtol 1e-6 atol 1e-6, S=400 (fdm.reference_rhs): {ivp_x:.1f}x real time per CPU s")
-    new, ref = speeds[("verlet", 400)], speeds[("verlet_reference", 400)]
-    print(f"S=400: verlet {new:.0f}x, verlet_reference {ref:.0f}x, solve_ivp {ivp_x:.1f}x real time per CPU s; "
-          f"verlet / verlet_reference {new / ref:.2f}, verlet / solve_ivp {new / ivp_x:.0f}; "
+    new, ver, ref = speeds[("verlet4", 400)], speeds[("verlet", 400)], speeds[("verlet_reference", 400)]
+    print(f"S=400: verlet4 (shipped) {new:.0f}x, verlet {ver:.0f}x, verlet_reference {ref:.0f}x, solve_ivp "
+          f"{ivp_x:.1f}x real time per CPU s; verlet4 / verlet {new / ver:.2f}, verlet4 / verlet_reference "
+          f"{new / ref:.2f}, verlet4 / solve_ivp {new / ivp_x:.0f}; "
           f"goal 10 000x: {'reached' if new >= 1e4 else f'missed ({new / 1e4:.2f} of it)'}")
     if args.baseline_fdm is not None:
         bench_baseline_fdm(args, p, h)
@@ -144,7 +145,7 @@ def bench_kernels(args, p, h) -> dict:
     ("verlet_reference"), interleaved in this process: one long advance at S = 400 and 800, and
     the live monitor's chunked use (0.1 s and 1 s advances) at S = 400.  Checks equal states."""
     speeds = {}
-    schemes = ("verlet_reference", "verlet")
+    schemes = ("verlet_reference", "verlet", "verlet4")
     for S in (400, 800):
         sims = {s: fdm.RiserSimulator(p, S, scheme=s) for s in schemes}
         for sim in sims.values():
@@ -163,7 +164,8 @@ def bench_kernels(args, p, h) -> dict:
             speeds[(s, S)] = sim_s / med
             print(f"{s:16s} S={S} (dt {sims[s].dt_s * 1e3:.2f} ms): {sim_s / med:7.0f}x real time per CPU s "
                   f"(median of {args.repeats} x {sim_s:.0f} s; best {sim_s / min(cpu[s]):.0f}x)")
-        print(f"  S={S}: verlet / verlet_reference {speeds[('verlet', S)] / speeds[('verlet_reference', S)]:.2f}; "
+        print(f"  S={S}: verlet4 (shipped) / verlet {speeds[('verlet4', S)] / speeds[('verlet', S)]:.2f}; "
+              f"verlet / verlet_reference {speeds[('verlet', S)] / speeds[('verlet_reference', S)]:.2f}; "
               f"after {1.0 + args.repeats * sim_s:.0f} s: max |w| difference {dw:.1e} m, peak stress "
               f"difference {ds:.1e} Pa")
     for chunk in (0.1, 1.0):
@@ -225,9 +227,10 @@ def bench_equilibrium(p) -> None:
 
 def bench_solve_ivp(args, p, h) -> float:
     from scipy.integrate import solve_ivp
-    sim = fdm.RiserSimulator(p, 400)
+    from riser_monitor.physics.nonlinear.fourth_order import reference_acceleration4
+    sim = fdm.RiserSimulator(p, 400, scheme="verlet4")   # the shipped scheme's semi-discrete system
     y0 = np.concatenate([sim.deflection_m[1:400], np.zeros(399)])
-    rhs = fdm.reference_rhs(sim.disc, h)
+    rhs = fdm.reference_rhs(sim.disc, h, reference_acceleration4)
     t = time.process_time()
     solve_ivp(rhs, (0, args.baseline_seconds), y0, method="RK45", rtol=1e-6, atol=1e-6)
     return args.baseline_seconds / (time.process_time() - t)

@@ -131,3 +131,21 @@ def test_default_map_is_converged_in_the_local_buckling_region():
                                   tol=float(md["fd_eigen_tol"]), krylov_size=int(md["fd_eigen_krylov"]),
                                   cfl=float(md["fd_cfl"]), design_heave_m=float(grid.amplitude_m.max()))
     assert v["max_multiplier"][i, j] == pytest.approx(spec.max_multiplier, rel=1e-7)
+
+
+@pytest.mark.parametrize("spec", SPECS, ids=[s.name for s in SPECS])
+def test_every_shipped_chart_of_figs_2_and_3_is_the_converged_chart(spec):
+    """Issue 12: every shipped Fig. 2 / Fig. 3 panel is a converged chart (modal N = 16 below a_cr
+    or above 1 rad/s, the linearized FD system above a_cr): no FD cell unconverged, every FD cell
+    whose |mu| is within 5 % of 1 eigen-solved, and its verdicts those of its multipliers."""
+    from riser_monitor.maps import stability_maps as sm
+    grid = load_floquet_map(spec.params)
+    md, v = grid.metadata, grid.variables
+    assert md["map_method"] == "converged", spec.name
+    assert md["fd_unconverged_cells"] == 0 and md["fd_segments"] == 400
+    fd = v["fd_cell"] == 1
+    assert int(fd.sum()) == md["fd_cells"]
+    assert np.all(grid.amplitude_m[np.nonzero(fd)[1]] > md["fd_critical_set_down_m"])
+    near = fd & (np.abs(np.log(v["max_multiplier"])) < sm.FD_EIGEN_BAND)
+    assert np.all(v["fd_converged"][near] == sm.FD_STATUS_EIGEN)
+    assert np.array_equal(v["max_multiplier"][~fd], v["max_multiplier_modal"][~fd])

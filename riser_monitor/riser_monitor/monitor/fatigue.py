@@ -250,13 +250,16 @@ class FatigueCounter:
         return (d1 - d0) / (t1 - t0) * SECONDS_PER_YEAR
 
 
-def _stress_count_py(w, x, aux, i0, rows, inner, gd, g, cols, t0, axial, bend, dz2, first,
+def _stress_count_py(w, x, aux, i0, rows, inner, coef, gd, g, cols, t0, axial, bend, dz2, first,
                      trends, stack, stack_len, last, sn, damage, cycles, hist, edges, buf):
     """Form the hot-spot stresses of record rows i0..rows-1 and rainflow-count them, in one
     compiled call: station s's sigma_hs on the +x side (hot spot s) and the -x side (hot spot
     n + s) are (module docstring) SCF (T_0 + T_d) / A +- SCF E w'' D_o / 2 with
-    T_d = gd h + g x[cols] (``cols``: the axial states that enter T_d) and w'' = (w_{j+1} - 2 w_j + w_{j-1}) / dz^2 from the recorded stencil
-    nodes (``inner[q]``: the station of stencil q; w'' = 0 at the hinges).  They are formed
+    T_d = gd h + g x[cols] (``cols``: the axial states that enter T_d) and w'' = sum_b coef[b, q]
+    w[b k + q] / dz^2 from the recorded stencil nodes, the simulator scheme's curvature stencil
+    (block b = offset b of ``disc.curvature_stencil()``, summed from the last block to the first:
+    (w_{j+1} - 2 w_j) + w_{j-1} for the second-order scheme; ``inner[q]``: the station of
+    stencil q; w'' = 0 at the hinges).  They are formed
     record by record (w[r] is read in order) into ``buf[:, 1:]`` (one row per hot spot), then
     each hot spot is counted by :func:`~.rainflow_stream.count_signal` (its damage, cycles,
     histogram and state updated in place).  Returns the cycles closed, or -1 (nothing
@@ -264,6 +267,7 @@ def _stress_count_py(w, x, aux, i0, rows, inner, gd, g, cols, t0, axial, bend, d
     n = t0.shape[0]
     m = cols.shape[0]
     k = inner.shape[0]
+    nb = coef.shape[0]
     cnt = rows - i0
     for r in range(i0, rows):
         o = r - i0 + 1
@@ -277,7 +281,10 @@ def _stress_count_py(w, x, aux, i0, rows, inner, gd, g, cols, t0, axial, bend, d
             buf[n + s, o] = ax
         for q in range(k):
             s = inner[q]
-            bd = bend * ((w[r, 2 * k + q] - 2.0 * w[r, k + q] + w[r, q]) / dz2)
+            cu = coef[nb - 1, q] * w[r, (nb - 1) * k + q]
+            for b in range(nb - 2, -1, -1):
+                cu += coef[b, q] * w[r, b * k + q]
+            bd = bend * (cu / dz2)
             buf[s, o] += bd
             buf[n + s, o] -= bd
     for j in range(2 * n):                    # finite first: all or nothing is counted
@@ -354,8 +361,18 @@ class FatigueStage:
         inner = (self.station_index > 0) & (self.station_index < S)
         self._inner = np.flatnonzero(inner).astype(np.int64)
         ii = self.station_index[inner]
-        # nodes recorded: each inner station and its two neighbours (w'' stencil)
-        self._nodes = np.concatenate((ii - 1, ii, ii + 1)).astype(np.int64)
+        # nodes recorded: each inner station's w'' stencil of the simulator's scheme (3 nodes for
+        # the second-order one, 5 for the fourth-order default), block by offset; a node beyond a
+        # hinge is its mirror image with the coefficient negated (w_{-k} = -w_k)
+        offsets, weights = disc.curvature_stencil()
+        blocks, coef = [], []
+        for off, c in zip(offsets, weights):
+            j = ii + off
+            mirror = (j < 0) | (j > S)
+            blocks.append(np.where(j < 0, -j, np.where(j > S, 2 * S - j, j)))
+            coef.append(np.where(mirror, -c, c))
+        self._nodes = np.concatenate(blocks).astype(np.int64)
+        self._coef = np.ascontiguousarray(np.array(coef, dtype=float).reshape(len(offsets), ii.size))
         rows = min(int(config.count_period_s / config.sample_period_s), 100_000) + 64
         self.recorder = ProbeRecorder(self._nodes, config.sample_period_s, m, capacity=rows)
         self._stress = np.empty((2 * self.n_stations, rows + 1))  # the count's scratch
@@ -368,7 +385,7 @@ class FatigueStage:
         start-up, not in the first data callback (loading takes ~0.1-1 s on a busy machine)."""
         c = self.counter
         trends, stack, stack_len, last = c.rainflow.state_arrays()
-        _stress_count(self.recorder.w, self.recorder.x, self.recorder.aux, 0, 0, self._inner,
+        _stress_count(self.recorder.w, self.recorder.x, self.recorder.aux, 0, 0, self._inner, self._coef,
                       self._gd, self._g_sel, self._g_cols, self._t0_n, self._axial, self._bend,
                       self._dz2, False, trends, stack, stack_len, last, c.sn_params, c.damage,
                       c.cycles, c.histograms, HISTOGRAM_EDGES_PA, self._stress)
@@ -389,9 +406,12 @@ class FatigueStage:
         stencil nodes (n, 3 k), the axial state (n, m) and the heave (n,): the readable numpy
         form of what the compiled count forms (tests check they agree)."""
         w = np.asarray(w_nodes, dtype=float)
-        k = self._nodes.size // 3
+        nb, k = self._coef.shape
+        cu = self._coef[nb - 1] * w[:, (nb - 1) * k:nb * k]
+        for b in range(nb - 2, -1, -1):
+            cu = cu + self._coef[b] * w[:, b * k:(b + 1) * k]
         curv = np.zeros((w.shape[0], self.n_stations))
-        curv[:, self._inner] = (w[:, 2 * k:] - 2.0 * w[:, k:2 * k] + w[:, :k]) / self._dz2
+        curv[:, self._inner] = cu / self._dz2
         td = np.asarray(heave_m, dtype=float)[:, None] * self._gd[None, :] + \
             np.asarray(axial_state, dtype=float) @ self._g.T
         ax = self._axial * (self._t0_n[None, :] + td)
@@ -418,7 +438,7 @@ class FatigueStage:
             rf = c.rainflow
             first = rf.prepare(k - i0)
             trends, stack, stack_len, last = rf.state_arrays()
-            closed = _stress_count(rec.w, rec.x, rec.aux, i0, k, self._inner, self._gd,
+            closed = _stress_count(rec.w, rec.x, rec.aux, i0, k, self._inner, self._coef, self._gd,
                                    self._g_sel, self._g_cols, self._t0_n, self._axial, self._bend, self._dz2, first, trends,
                                    stack, stack_len, last, c.sn_params, c.damage, c.cycles,
                                    c.histograms, HISTOGRAM_EDGES_PA, self._stress)

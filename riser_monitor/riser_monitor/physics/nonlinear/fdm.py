@@ -157,6 +157,11 @@ class Discretization:
         orthonormal modes (all 1 on the uniform grid) [-]."""
         return np.ones(self.segments - 1)
 
+    def curvature_stencil(self) -> tuple[tuple[int, ...], tuple[float, ...]]:
+        """(node offsets, weights) of dz^2 w'' at a node (what the read-outs and the fatigue
+        stage use): the second-order (w_{j-1} - 2 w_j + w_{j+1})."""
+        return (-1, 0, 1), (1.0, -2.0, 1.0)
+
     def tension_half_n(self, x: np.ndarray, heave_m: float) -> np.ndarray:
         """T_e = T_0 + T_d at the half nodes [N] for axial state x and heave h."""
         td = self.ss_d * heave_m

@@ -21,12 +21,12 @@ Why (docs/physics-nonlinear.md section 9): the sub-critical buckling pulse is ca
 few buckling lengths (EI/W_a)^(1/3) = 28 m long.  The second-order bending stencil's relative error
 for a wave of k dz is ~(k dz)^2 / 6: 19 % of the stiffness at 28 m and dz = 5 m, so at S = 400 the
 riser buckles as a softer beam, into a pulse train 48 % below the converged stress.  The
-fourth-order stencil's error is ~7 (k dz)^4 / 240 (5 % there), and a smaller share at the longer
+fourth-order operator's error is ~(k dz)^4 / 45 (4 % there), and a smaller share at the longer
 waves; the pulse statistic converges from S = 200.
 
 Stability: Verlet needs dt < 2 / omega_max; Gershgorin gives omega_max^2 <= (64/12)^2 EI/(M dz^4)
-+ (56/24)^2 T_max/(M dz^2) (the second-order scheme: 16 and 4), so the step is 0.75-0.86 of
-``"verlet"``'s at the same S.  Stress sigma_b = E u D_o / 2 (eq. 21) with the fourth-order u;
++ (56/24)^2 T_max/(M dz^2) (the second-order scheme: 16 and 4), so the step is 0.82 of
+``"verlet"``'s at S = 400 (the bending term dominates from S = 400 on: 0.75 in the limit).  Stress sigma_b = E u D_o / 2 (eq. 21) with the fourth-order u;
 slopes for the validity flag and the tension work from s.
 """
 from __future__ import annotations
@@ -54,6 +54,10 @@ class FourthOrderDiscretization(Discretization):
     def omega_max_bound(self, tension_max_n: float) -> float:
         """Gershgorin bound on the highest frequency of the undamped system [rad/s]."""
         return math.sqrt(BENDING_BOUND * self.bend_coef + TENSION_BOUND * abs(tension_max_n) * self.tens_coef)
+
+    def curvature_stencil(self) -> tuple[tuple[int, ...], tuple[float, ...]]:
+        """(node offsets, weights) of dz^2 w'' at a node: the fourth-order u_j."""
+        return (-2, -1, 0, 1, 2), (-1.0 / 12.0, 16.0 / 12.0, -30.0 / 12.0, 16.0 / 12.0, -1.0 / 12.0)
 
     def operators(self) -> tuple[np.ndarray, np.ndarray]:
         """(D2, D): the raw interior second difference dz^2 w'' (n x n, n = S - 1, symmetric) and
