@@ -54,7 +54,7 @@ from scipy.optimize import brentq
 from scipy.stats import beta as beta_dist, norm
 
 from .classify import RegimeCriteria, lowest_eigenvalue_per_s2
-from .fdm import VALIDITY_SLOPE_SQUARED, Discretization, RiserSimulator
+from .fdm import VALIDITY_SLOPE_SQUARED, RiserSimulator, discretization_for
 from ..model.params import RiserParams
 from ..model.spectra import jonswap_spectrum
 from ..model.tension import tension_model_for
@@ -242,7 +242,7 @@ class WaveBucklingCriterion:
 
     def __init__(self, params: RiserParams, segments: int):
         self.params = params
-        self.disc = Discretization.build(params, segments)
+        self.disc = discretization_for(params, segments)      # the simulator scheme's operator
         self.model = tension_model_for(params)
         self.uniform = self.params.tension_model == "inextensible"
         self._nodes: dict[int, float] = {}
