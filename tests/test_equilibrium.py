@@ -106,13 +106,15 @@ def test_bad_input_is_refused():
 
 
 # ---- settling detection (issue 12): never stop on a transient -----------------------------
-# References: long direct runs (>= 5 growth times, 6000 s) of RiserSimulator at S = 200, max
-# over the last 3 windows; reproduce with the command in docs/physics-nonlinear.md section 6.
+# References: long direct runs (>= 5 growth times, 6000 s) of RiserSimulator at S = 200 (the
+# default fourth-order scheme), max over the last 3 windows; reproduce with bench/verify_settling.py
+# (docs/physics-nonlinear.md section 6).  The second-order scheme's long runs: 0.093281, 0.097601,
+# 0.107284 m.
 LONG_RUN_LIMIT_CYCLES_S200 = [
     # (A1, Omega [rad/s], a [m], max |w| [m] of the long run)
-    (6750.0, 1.3722, 1.04, 0.093281),    # 5th tongue, |mu| = 1.020 (growth time 231 s)
-    (13500.0, 1.6473, 1.57, 0.097601),   # 6th tongue, |mu| = 1.020 (196 s)
-    (27000.0, 1.9227, 2.33, 0.107284),   # 7th tongue, |mu| = 1.021 (160 s)
+    (6750.0, 1.3722, 1.04, 0.093292),    # 5th tongue, |mu| = 1.020 (growth time 231 s)
+    (13500.0, 1.6473, 1.57, 0.097739),   # 6th tongue, |mu| = 1.020 (196 s)
+    (27000.0, 1.9227, 2.33, 0.106504),   # 7th tongue, |mu| = 1.021 (160 s)
 ]
 
 

@@ -11,6 +11,7 @@ from riser_monitor.physics.linear import floquet
 from riser_monitor.maps.equilibrium_maps import (MAP_DIR, PAPER_AMPLITUDE_GRID, PAPER_OMEGA_GRID,
                                                     find_equilibrium_map_path, load_equilibrium_map)
 from riser_monitor.maps.store import GridMap, MapMismatchError
+from riser_monitor.physics.nonlinear.scheme_names import DEFAULT_SCHEME
 from riser_monitor.maps.catalogue import map_index
 from riser_monitor.physics.model.params import RiserParams
 from riser_monitor.maps.stability_maps import (MAPS_DIR, find_floquet_map_path, load_floquet_map,
@@ -65,7 +66,7 @@ def test_shipped_equilibrium_maps_record_scheme_resolution_and_the_current_settl
         md = GridMap.load(path).metadata
         assert md["settling_rule_version"] == SETTLING_RULE_VERSION, path.name
         assert md["settling_min_noise_windows"] == MIN_NOISE_WINDOWS, path.name
-        assert md["scheme"] == "verlet" and md["cfl"] == 0.5, path.name
+        assert md["scheme"] == DEFAULT_SCHEME and md["cfl"] == 0.5, path.name
         assert f"_S{md['segments']}_" in path.name and md["segments"] == 400, path.name
 
 
