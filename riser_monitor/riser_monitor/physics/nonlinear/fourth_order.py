@@ -35,7 +35,7 @@ import math
 
 import numpy as np
 
-from .fdm import (_HAVE_NUMBA, Discretization, RiserSimulator, _axial_step, _record, _tension_at,
+from .fdm import (_HAVE_NUMBA, Discretization, RiserSimulator, _axial_step, _step_records, _tension_at,
                   add_scheme)
 
 try:
@@ -93,19 +93,33 @@ class FourthOrderDiscretization(Discretization):
         return ab
 
 
-def reference_acceleration4(disc: Discretization, w: np.ndarray, tension_half_n: np.ndarray) -> np.ndarray:
-    """Readable numpy version of the fourth-order force a(w, t) / M at all S+1 nodes [m/s^2]
-    (``fdm.reference_rhs(disc, heave, reference_acceleration4)`` for scipy's solvers)."""
-    S = disc.segments
+def odd_padded(w: np.ndarray) -> np.ndarray:
+    """w (S+1 nodes, hinged) padded two nodes deep with the odd continuations: g[k + 2] = w_k,
+    w_{-k} = -w_k, w_{S+k} = -w_{S-k}."""
+    S = w.shape[0] - 1
     g = np.zeros(S + 5)
     g[2:S + 3] = w
     g[2] = g[S + 2] = 0.0
     g[1], g[0], g[S + 3], g[S + 4] = -g[3], -g[4], -g[S + 1], -g[S]
+    return g
+
+
+def half_node_slopes(g: np.ndarray) -> np.ndarray:
+    """Raw fourth-order slopes dz w' at the S half nodes from ``odd_padded`` values."""
+    S = g.shape[0] - 5
+    return (g[1:S + 1] - 27.0 * g[2:S + 2] + 27.0 * g[3:S + 3] - g[4:S + 4]) / 24.0
+
+
+def reference_acceleration4(disc: Discretization, w: np.ndarray, tension_half_n: np.ndarray) -> np.ndarray:
+    """Readable numpy version of the fourth-order force a(w, t) / M at all S+1 nodes [m/s^2]
+    (``fdm.reference_rhs(disc, heave, reference_acceleration4)`` for scipy's solvers)."""
+    S = disc.segments
+    g = odd_padded(np.asarray(w, dtype=float))
     u = np.zeros(S + 5)
     u[3:S + 2] = (-g[1:S] + 16 * g[2:S + 1] - 30 * g[3:S + 2] + 16 * g[4:S + 3] - g[5:S + 4]) / 12.0
     u[1], u[0], u[S + 3], u[S + 4] = -u[3], -u[4], -u[S + 1], -u[S]
     bend = (-u[1:S] + 16 * u[2:S + 1] - 30 * u[3:S + 2] + 16 * u[4:S + 3] - u[5:S + 4]) / 12.0
-    s = (g[1:S + 1] - 27 * g[2:S + 2] + 27 * g[3:S + 3] - g[4:S + 4]) / 24.0
+    s = half_node_slopes(g)
     f = np.empty(S + 2)
     f[1:S + 1] = np.asarray(tension_half_n) * s
     f[0], f[S + 1] = f[1], f[S]
@@ -118,16 +132,23 @@ def reference_acceleration4(disc: Discretization, w: np.ndarray, tension_half_n:
 # ---------------------------------------------------------------------------------------
 # kernel
 # ---------------------------------------------------------------------------------------
+def _pad_odd_py(src, dst):
+    """dst (S+5) <- src (S+1 nodes) padded two deep with the odd continuations about both hinges
+    (dst[k + 2] = src_k, src_{-k} = -src_k, src_{S+k} = -src_{S-k})."""
+    S = src.shape[0] - 1
+    for k in range(S + 1):
+        dst[k + 2] = src[k]
+    dst[1] = -dst[3]
+    dst[0] = -dst[4]
+    dst[S + 3] = -dst[S + 1]
+    dst[S + 4] = -dst[S]
+
+
 def _curvature4_py(w, g, u):
-    """g (S+5) <- w padded with the odd continuations (g[k + 2] = w_k); u (S+1) <- raw
+    """g (S+5) <- w padded with the odd continuations (``_pad_odd``); u (S+1) <- raw
     dz^2 w'' at the nodes (0 at the hinges)."""
     S = w.shape[0] - 1
-    for k in range(S + 1):
-        g[k + 2] = w[k]
-    g[1] = -g[3]
-    g[0] = -g[4]
-    g[S + 3] = -g[S + 1]
-    g[S + 4] = -g[S]
+    _pad_odd(w, g)
     u[0] = 0.0
     u[S] = 0.0
     for j in range(1, S):
@@ -140,12 +161,7 @@ def _force4_py(w, th, b4, tc, g, u, up, s, f, acc):
     (S+5), f (S+2)."""
     S = w.shape[0] - 1
     _curvature4(w, g, u)
-    for k in range(S + 1):
-        up[k + 2] = u[k]
-    up[1] = -up[3]
-    up[0] = -up[4]
-    up[S + 3] = -up[S + 1]
-    up[S + 4] = -up[S]
+    _pad_odd(u, up)
     for j in range(S):
         sj = (g[j + 1] - 27.0 * g[j + 2] + 27.0 * g[j + 3] - g[j + 4]) * (1.0 / 24.0)
         s[j] = sj
@@ -203,15 +219,9 @@ def _verlet4_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, csel, ssd, cols,
             peak_s2[j] = max(peak_s2[j], d2)
             e_in[j] += 0.5 * (th[j] - thp[j]) * d2
             thp[j] = th[j]
-        since += 1
-        if rec_every > 0 and since >= rec_every and nrec < rec_out.shape[0]:
-            since = 0
-            nrec = _record(w, v, th, t0h, x, probes, damp_e, damp_q, rec_out, td_bottom_out, x_out, rec_aux,
-                           t_start + dt * (i + 1), h[i + 1], nrec)
-        if prof_every > 0 and (i + 1) % prof_every == 0 and nprof < prof_out.shape[0]:
-            for j in range(S + 1):
-                prof_out[nprof, j] = w[j]
-            nprof += 1
+        nrec, since, nprof = _step_records(i, dt, w, v, th, t0h, x, probes, damp_e, damp_q, rec_every, rec_out,
+                                           prof_every, prof_out, td_bottom_out, x_out, rec_aux, t_start,
+                                           h[i + 1], nrec, since, nprof)
     if rec_every > 0:
         rec_pos[0] = nrec
         rec_pos[1] = since
@@ -230,11 +240,12 @@ def _verlet4_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, csel, ssd, cols,
 
 
 if _HAVE_NUMBA:
+    _pad_odd = numba.njit(cache=True)(_pad_odd_py)
     _curvature4 = numba.njit(cache=True)(_curvature4_py)
     _force4 = numba.njit(cache=True)(_force4_py)
     _verlet4_steps_nb = numba.njit(cache=True, error_model="numpy")(_verlet4_steps_py)
 else:  # pragma: no cover
-    _curvature4, _force4, _verlet4_steps_nb = _curvature4_py, _force4_py, _verlet4_steps_py
+    _pad_odd, _curvature4, _force4, _verlet4_steps_nb = _pad_odd_py, _curvature4_py, _force4_py, _verlet4_steps_py
 
 
 # ---------------------------------------------------------------------------------------
@@ -257,16 +268,9 @@ class FourthOrderRiserSimulator(RiserSimulator):
         _curvature4(self._w, np.empty(S + 5), u)
         return u
 
-    def _slopes_raw(self) -> np.ndarray:
-        S = self.disc.segments
-        g = np.zeros(S + 5)
-        g[2:S + 3] = self._w
-        g[1], g[0], g[S + 3], g[S + 4] = -g[3], -g[4], -g[S + 1], -g[S]
-        return (g[1:S + 1] - 27.0 * g[2:S + 2] + 27.0 * g[3:S + 3] - g[4:S + 4]) / 24.0
-
     def _slope2_now(self) -> float:
         """max s^2 over the half nodes (raw: dz^2 (dw/dz)^2, the kernel's unit)."""
-        return float(np.max(self._slopes_raw() ** 2))
+        return float(np.max(half_node_slopes(odd_padded(self._w)) ** 2))
 
     def _prepare_chunk(self, h0: float) -> None:
         d = self.disc
