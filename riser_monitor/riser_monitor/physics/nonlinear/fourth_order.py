@@ -35,7 +35,7 @@ import math
 
 import numpy as np
 
-from .fdm import (_HAVE_NUMBA, Discretization, RiserSimulator, _axial_step, _step_records, _tension_at,
+from .fdm import (_HAVE_NUMBA, Discretization, RiserSimulator, _axial_step, _record, _tension_at,
                   add_scheme)
 
 try:
@@ -219,9 +219,16 @@ def _verlet4_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, csel, ssd, cols,
             peak_s2[j] = max(peak_s2[j], d2)
             e_in[j] += 0.5 * (th[j] - thp[j]) * d2
             thp[j] = th[j]
-        nrec, since, nprof = _step_records(i, dt, w, v, th, t0h, x, probes, damp_e, damp_q, rec_every, rec_out,
-                                           prof_every, prof_out, td_bottom_out, x_out, rec_aux, t_start,
-                                           h[i + 1], nrec, since, nprof)
+        # the recording rows of fdm._step_records, inlined: the call cost 6-7 % of the step at S = 400
+        since += 1
+        if rec_every > 0 and since >= rec_every and nrec < rec_out.shape[0]:
+            since = 0
+            nrec = _record(w, v, th, t0h, x, probes, damp_e, damp_q, rec_out, td_bottom_out, x_out, rec_aux,
+                           t_start + dt * (i + 1), h[i + 1], nrec)
+        if prof_every > 0 and (i + 1) % prof_every == 0 and nprof < prof_out.shape[0]:
+            for j in range(S + 1):
+                prof_out[nprof, j] = w[j]
+            nprof += 1
     if rec_every > 0:
         rec_pos[0] = nrec
         rec_pos[1] = since
