@@ -37,7 +37,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "riser_monitor")
 
 from riser_monitor.maps import stability_maps as sm  # noqa: E402
 from riser_monitor.physics.linear.fd_floquet import (  # noqa: E402
-    fd_leading_multipliers, fd_max_multiplier)
+    FD_FLOQUET_SCHEME, fd_leading_multipliers, fd_max_multiplier)
 from riser_monitor.physics.model.params import RiserParams  # noqa: E402
 
 
@@ -54,9 +54,9 @@ def main(argv=None) -> int:
     ap.add_argument("--map-dir", type=Path, default=None)
     ap.add_argument("--a1", type=float, nargs="+", default=[6.75e3, 13.5e3, 27.0e3])
     ap.add_argument("--reference", choices=["eigen", "power"], default="eigen")
-    ap.add_argument("--scheme", default=None,
+    ap.add_argument("--scheme", default=FD_FLOQUET_SCHEME,
                     help="with --reference power: the simulator scheme of the reference (e.g. verlet4, the "
-                         "fourth-order operator of the nonlinear simulator; default the FD check's verlet)")
+                         f"fourth-order operator of the nonlinear simulator; default {FD_FLOQUET_SCHEME}, the charts')")
     args = ap.parse_args(argv)
     rng = np.random.default_rng(0)
     for a1 in args.a1:
@@ -93,8 +93,7 @@ def main(argv=None) -> int:
                 if args.reference == "eigen":
                     r = fd_leading_multipliers(p, om, a, segments, cfl=cfl, design_heave_m=heave)
                 else:
-                    r = fd_max_multiplier(p, om, a, segments, cfl=cfl, design_heave_m=heave,
-                                          **({"scheme": args.scheme} if args.scheme else {}))
+                    r = fd_max_multiplier(p, om, a, segments, cfl=cfl, design_heave_m=heave, scheme=args.scheme)
                 ref_converged = getattr(r, "converged", True)
                 mine = float(v["max_multiplier"][i, j])
                 if check == "fd" and abs(r.max_multiplier / mine - 1.0) > worst:

@@ -25,7 +25,7 @@ def add_parser(subparsers):
     p.add_argument("--omega-range", type=float, nargs=2, default=(0.1, 2.2), metavar=("MIN", "MAX"))
     p.add_argument("--amplitude-range", type=float, nargs=2, default=(0.0, 5.0), metavar=("MIN", "MAX"))
     p.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
-    p.add_argument("--scheme", default=None, choices=PUBLIC_SCHEMES,
+    p.add_argument("--scheme", default=DEFAULT_SCHEME, choices=PUBLIC_SCHEMES,
                    help="finite-difference scheme (docs/physics-nonlinear.md section 3b; default "
                         f"{DEFAULT_SCHEME}, fourth-order differences)")
     p.add_argument("--max-duration", type=float, default=None, help="max simulated time per point [s]")
@@ -68,7 +68,7 @@ def run(parser, args) -> int:
         else:
             t = time.perf_counter()
             g = em.equilibrium_map(params, om, am, segments=args.segments, workers=args.workers,
-                                   progress=True, scheme=args.scheme or DEFAULT_SCHEME,
+                                   progress=True, scheme=args.scheme,
                                    max_duration_s=args.max_duration or DEFAULT_MAX_DURATION_S)
             g.save(path)
             print(f"nlmaps: A1={a1:g}: {path} ({time.perf_counter() - t:.0f} s)", file=sys.stderr)

@@ -67,7 +67,7 @@ from scipy.linalg import expm
 from ..model.params import RiserParams
 from ..model.registry import registrar
 from ..model.tension import tension_model_for
-from .scheme_names import DEFAULT_SCHEME, PUBLIC_SCHEMES  # noqa: F401  (re-exported)
+from .scheme_names import DEFAULT_SCHEME
 from .imperfection import DEFAULT_INITIAL_SHAPE, initial_shape_values, parse_initial_shape
 
 try:  # numba is optional: the numpy scheme gives the same numbers, slower
@@ -321,23 +321,6 @@ def _record_py(w, v, th, t0h, x, probes, damp_e, damp_q, rec_out, td_bottom_out,
     rec_aux[nrec, 0] = t_rec
     rec_aux[nrec, 1] = h_rec
     return nrec + 1
-
-
-def _step_records_py(i, dt, w, v, th, t0h, x, probes, damp_e, damp_q, rec_every, rec_out, prof_every,
-                     prof_out, td_bottom_out, x_out, rec_aux, t_start, h_next, nrec, since, nprof):
-    """After step i (the graded and fourth-order kernels'): a recording row every ``rec_every``
-    steps counted across calls (``_record``), a profile every ``prof_every`` steps of the chunk.
-    Returns (nrec, since, nprof) updated."""
-    since += 1
-    if rec_every > 0 and since >= rec_every and nrec < rec_out.shape[0]:
-        since = 0
-        nrec = _record(w, v, th, t0h, x, probes, damp_e, damp_q, rec_out, td_bottom_out, x_out, rec_aux,
-                       t_start + dt * (i + 1), h_next, nrec)
-    if prof_every > 0 and (i + 1) % prof_every == 0 and nprof < prof_out.shape[0]:
-        for j in range(w.shape[0]):
-            prof_out[nprof, j] = w[j]
-        nprof += 1
-    return nrec, since, nprof
 
 
 def _slope_work_py(w, ih, th, thp, peak_s2, e_in):
@@ -665,7 +648,6 @@ if _HAVE_NUMBA:
     _tension_at = numba.njit(cache=True)(_tension_at_py)
     _axial_step = numba.njit(cache=True)(_axial_step_py)
     _record = numba.njit(cache=True)(_record_py)
-    _step_records = numba.njit(cache=True)(_step_records_py)
     _slope_work = numba.njit(cache=True)(_slope_work_py)
     _close_chunk = numba.njit(cache=True)(_close_chunk_py)
     _verlet_steps_nb = numba.njit(cache=True, fastmath=False)(_verlet_steps_py)
@@ -674,7 +656,6 @@ if _HAVE_NUMBA:
 else:  # pragma: no cover
     _acceleration_nb = _acceleration_py
     _tension_at, _axial_step, _record = _tension_at_py, _axial_step_py, _record_py
-    _step_records = _step_records_py
     _slope_work, _close_chunk = _slope_work_py, _close_chunk_py
     _verlet_steps_nb = _verlet_steps_py
     _verlet_steps_simd_nb = _verlet_steps_simd_py

@@ -219,7 +219,7 @@ def _verlet4_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, csel, ssd, cols,
             peak_s2[j] = max(peak_s2[j], d2)
             e_in[j] += 0.5 * (th[j] - thp[j]) * d2
             thp[j] = th[j]
-        # the recording rows of fdm._step_records, inlined: the call cost 6-7 % of the step at S = 400
+        # recording rows inline (as the other kernels): a helper call for them cost 6-7 % at S = 400
         since += 1
         if rec_every > 0 and since >= rec_every and nrec < rec_out.shape[0]:
             since = 0
@@ -265,14 +265,17 @@ class FourthOrderRiserSimulator(RiserSimulator):
 
     discretization = FourthOrderDiscretization
 
+    _work = None                   # the force's scratch arrays (g, u, up, s, f), made once
+
     def _scratch(self):
-        S = self.disc.segments
-        return (np.empty(S + 5), np.empty(S + 1), np.empty(S + 5), np.empty(S), np.empty(S + 2))
+        if self._work is None:
+            S = self.disc.segments
+            self._work = (np.empty(S + 5), np.empty(S + 1), np.empty(S + 5), np.empty(S), np.empty(S + 2))
+        return self._work
 
     def _curv_raw(self) -> np.ndarray:
-        S = self.disc.segments
-        u = np.zeros(S + 1)
-        _curvature4(self._w, np.empty(S + 5), u)
+        u = np.zeros(self.disc.segments + 1)
+        _curvature4(self._w, self._scratch()[0], u)
         return u
 
     def _slope2_now(self) -> float:

@@ -47,7 +47,7 @@ import numpy as np
 
 from ..model.params import RiserParams
 from .imperfection import DEFAULT_INITIAL_SHAPE, parse_initial_shape
-from .fdm import (_HAVE_NUMBA, SCHEMES, RiserSimulator, _axial_step, _close_chunk, _slope_work, _step_records,
+from .fdm import (_HAVE_NUMBA, SCHEMES, RiserSimulator, _axial_step, _close_chunk, _record, _slope_work,
                   _tension_at, add_scheme, seam_fields)
 
 if _HAVE_NUMBA:
@@ -311,9 +311,15 @@ def _graded_steps_py(w, v, acc, x, h, dt, nsteps, ih, ctrl, ictrl, kb0, kb1, kb2
             peak_w[j] = max(peak_w[j], abs(w[j]))
             peak_curv[j] = max(peak_curv[j], abs(kap[j]))
         _slope_work(w, ih, th, thp, peak_s2, e_in)
-        nrec, since, nprof = _step_records(i, dt, w, v, th, t0h, x, probes, damp_e, damp_q, rec_every, rec_out,
-                                           prof_every, prof_out, td_bottom_out, x_out, rec_aux, t_start,
-                                           h[i + 1], nrec, since, nprof)
+        since += 1
+        if rec_every > 0 and since >= rec_every and nrec < rec_out.shape[0]:
+            since = 0
+            nrec = _record(w, v, th, t0h, x, probes, damp_e, damp_q, rec_out, td_bottom_out, x_out, rec_aux,
+                           t_start + dt * (i + 1), h[i + 1], nrec)
+        if prof_every > 0 and (i + 1) % prof_every == 0 and nprof < prof_out.shape[0]:
+            for j in range(N + 1):
+                prof_out[nprof, j] = w[j]
+            nprof += 1
     if rec_every > 0:
         rec_pos[0] = nrec
         rec_pos[1] = since
