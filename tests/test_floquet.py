@@ -1,5 +1,6 @@
 """Floquet stability of eq. (9): exact reformulations, Mathieu limit, paper's qualitative claims."""
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -264,3 +265,49 @@ def test_fast_kernel_equals_the_reference_kernel_bit_for_bit(n_modes):
         assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
     with pytest.raises(ValueError, match="kernel"):
         floquet.hill_max_multipliers(w2, G, eps, 0.4, steps, kernel="nope")
+
+
+_COMPILED_APART = r"""
+import glob, os, sys
+import numba
+import numpy as np
+from riser_monitor.physics.linear import floquet
+
+w2, G, eps = np.array([1.0, 4.0]), np.eye(2), np.array([0.1, 0.2, 0.3])
+for kernel in ("fast", "reference"):
+    floquet.hill_max_multipliers(w2, G, eps, 2.0, 12, parallel=False, kernel=kernel)
+try:
+    numba.threading_layer()
+    sys.exit("the serial kernels started numba's thread pool")
+except ValueError:
+    pass                                   # not initialized: no parallel region ran
+for kernel in ("fast", "reference"):
+    floquet.hill_max_multipliers(w2, G, eps, 2.0, 12, parallel=True, kernel=kernel)
+print("layer", numba.threading_layer())
+index = sorted(os.path.basename(f) for f in glob.glob(os.path.join(os.environ["NUMBA_CACHE_DIR"], "**", "*.nbi"),
+                                                     recursive=True))
+print("index", " ".join(index))
+"""
+
+
+def test_serial_and_parallel_kernels_are_compiled_apart(tmp_path):
+    """numba's disk cache keys an entry by function and signature, not by ``parallel``: one Python
+    function compiled both ways shared an entry, and the first compile served both (the map
+    kernel then ran on one core; worker processes could get the threaded one).  Fresh cache,
+    serial first: the serial kernels must not start a thread pool, the parallel ones must, and
+    each has its own index file."""
+    import os
+    import subprocess
+    import sys
+
+    pkg_root = Path(floquet.__file__).resolve().parents[3]
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path),
+           "PYTHONPATH": os.pathsep.join([str(pkg_root), os.environ.get("PYTHONPATH", "")])}
+    out = subprocess.run([sys.executable, "-c", _COMPILED_APART], env=env, capture_output=True,
+                         text=True, timeout=600)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "layer " in out.stdout
+    index = out.stdout.split("index ", 1)[1].split()
+    for name in ("_half_period_multipliers", "_half_period_multipliers_serial",
+                 "_half_period_multipliers_reference", "_half_period_multipliers_reference_serial"):
+        assert sum(f.startswith(f"floquet.{name}-") for f in index) == 1, index

@@ -42,6 +42,7 @@ from __future__ import annotations
 import math
 import sys
 import time
+import types
 from dataclasses import dataclass
 
 import numpy as np
@@ -329,10 +330,29 @@ def _half_period_multipliers(w2, G, eps, omega, n_steps, rk_abar, rk_b, rk_bbar,
         out[j] = best if np.isfinite(best) else np.inf
     return out, lams
 
-#: The same kernel compiled without threads: for single points inside worker processes (a
-#: forked child must not touch numba's thread pool, which is not fork-safe).
-_half_period_multipliers_serial = njit(cache=True, error_model="numpy")(_half_period_multipliers.py_func)
-_half_period_multipliers_reference_serial = njit(cache=True)(_half_period_multipliers_reference.py_func)
+def _twin(fn, suffix: str):
+    """A copy of the Python function ``fn`` under its own (qualified) name.
+
+    numba's on-disk cache files an entry under the Python function (module, qualified name, line)
+    and keys it by the signature and the bytecode, not by the compile options: a serial and a
+    parallel compile of one function share one entry, and whichever is compiled first is then
+    loaded for both.  Measured before this twin: the parallel map kernel ran the serial code (no
+    speed-up from the second core), or, with the other order, worker processes ran the threaded
+    one.  ``tests/test_floquet.py::test_serial_and_parallel_kernels_are_compiled_apart``."""
+    twin = types.FunctionType(fn.__code__, fn.__globals__, fn.__name__ + suffix, fn.__defaults__,
+                              fn.__closure__)
+    twin.__qualname__ = fn.__qualname__ + suffix
+    twin.__doc__ = fn.__doc__
+    return twin
+
+
+#: The same kernels compiled without threads (their own cache entries, ``_twin``): for single
+#: points inside worker processes (a forked child must not touch numba's thread pool, which is not
+#: fork-safe).
+_half_period_multipliers_serial = njit(cache=True, error_model="numpy")(
+    _twin(_half_period_multipliers.py_func, "_serial"))
+_half_period_multipliers_reference_serial = njit(cache=True)(
+    _twin(_half_period_multipliers_reference.py_func, "_serial"))
 
 #: Modal kernels by name: ``"fast"`` (default) and ``"reference"`` give identical numbers.
 KERNELS = {"fast": (_half_period_multipliers, _half_period_multipliers_serial),
