@@ -210,15 +210,16 @@ def _verlet4_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, csel, ssd, cols,
             _axial_step(x, xn, phi, g0, g1, h[i], h[i + 1])
         _tension_at(x, h[i + 1], t0h, ssd, csel, cols, th)
         _force4(w, th, b4, tc, g, u, up, s, f, acc)
+        # running maxima by np.maximum: numba's scalar max() compiled to a loop 2.3x slower here
+        # (the same values: the arguments are never NaN in a run that has not diverged)
         for j in range(1, S):
             v[j] += half * acc[j]
-            peak_w[j] = max(peak_w[j], abs(w[j]))
-            peak_curv[j] = max(peak_curv[j], abs(u[j]))
+            peak_w[j] = np.maximum(peak_w[j], np.abs(w[j]))
+            peak_curv[j] = np.maximum(peak_curv[j], np.abs(u[j]))
         for j in range(S):
             d2 = s[j] * s[j]
-            peak_s2[j] = max(peak_s2[j], d2)
+            peak_s2[j] = np.maximum(peak_s2[j], d2)
             e_in[j] += 0.5 * (th[j] - thp[j]) * d2
-            thp[j] = th[j]
         # recording rows inline (as the other kernels): a helper call for them cost 6-7 % at S = 400
         since += 1
         if rec_every > 0 and since >= rec_every and nrec < rec_out.shape[0]:
@@ -229,6 +230,7 @@ def _verlet4_steps_py(w, v, acc, x, h, dt, nsteps, b4, tc, t0h, csel, ssd, cols,
             for j in range(S + 1):
                 prof_out[nprof, j] = w[j]
             nprof += 1
+        th, thp = thp, th          # this step's tension is the next step's previous one (no copy)
     if rec_every > 0:
         rec_pos[0] = nrec
         rec_pos[1] = since
