@@ -299,6 +299,22 @@ def _graded(segments=100, **kw):
     return GradedDiscretization.build(P, segments, GradedGrid(**kw) if kw else None)
 
 
+
+@pytest.mark.parametrize("segments", [4, 5, 8, 150, 400])
+def test_compiled_force_equals_the_readable_force_bit_for_bit(segments):
+    """``_acceleration_nb`` (the start-of-chunk force and the FD Floquet period map's force) does
+    ``reference_acceleration``'s operations in the same order: equal to the last bit, end nodes
+    included (its interior loop is written with non-negative offsets for speed)."""
+    from riser_monitor.physics.nonlinear.fdm import _acceleration_nb
+    d = Discretization.build(P, segments)
+    rng = np.random.default_rng(segments)
+    w = rng.standard_normal(segments + 1)
+    w[0] = w[-1] = 0.0
+    T = d.t0_half_n - 2.0e5 * rng.random(segments)
+    acc = np.full(segments + 1, np.nan)
+    _acceleration_nb(w, T, d.bend_coef, d.tens_coef, acc)
+    assert np.array_equal(acc, reference_acceleration(d, w, T))
+
 def test_graded_operator_on_a_uniform_grid_is_the_verlet_operator():
     """Conservative non-uniform differences reduce to the paper's stencil when h is constant;
     the compiled force, the banded stiffness and the readable force are one operator."""

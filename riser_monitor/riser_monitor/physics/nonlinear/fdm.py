@@ -635,9 +635,11 @@ def _acceleration_py(w, th, b4, tc, acc):
     acc[S] = 0.0
     acc[1] = (-b4 * (-w[1] - 4.0 * w[0] + 6.0 * w[1] - 4.0 * w[2] + w[3])
               + tc * (th[1] * (w[2] - w[1]) - th[0] * (w[1] - w[0])))
-    for j in range(2, S - 1):
-        acc[j] = (-b4 * (w[j - 2] - 4.0 * w[j - 1] + 6.0 * w[j] - 4.0 * w[j + 1] + w[j + 2])
-                  + tc * (th[j] * (w[j + 1] - w[j]) - th[j - 1] * (w[j] - w[j - 1])))
+    # j = k + 2, written with non-negative offsets only: with ``w[j - 2]`` numba's negative-index
+    # wrap-around kept the loop scalar (4x slower here); the same operations in the same order
+    for k in range(S - 3):
+        acc[k + 2] = (-b4 * (w[k] - 4.0 * w[k + 1] + 6.0 * w[k + 2] - 4.0 * w[k + 3] + w[k + 4])
+                      + tc * (th[k + 2] * (w[k + 3] - w[k + 2]) - th[k + 1] * (w[k + 2] - w[k + 1])))
     k = S - 1
     acc[k] = (-b4 * (w[k - 2] - 4.0 * w[k - 1] + 6.0 * w[k] - 4.0 * w[k + 1] - w[k])
               + tc * (th[k] * (w[k + 1] - w[k]) - th[k - 1] * (w[k] - w[k - 1])))
