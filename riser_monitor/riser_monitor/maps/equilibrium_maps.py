@@ -96,8 +96,11 @@ def equilibrium_map(params: RiserParams, omega_grid=PAPER_OMEGA_GRID, amplitude_
         pool = None
     else:
         # spawn, not fork: once a numba-parallel kernel has run in this process (e.g.
-        # floquet.max_multiplier), numba's OpenMP layer terminates every forked child ("fork()
-        # called from a process already using GNU OpenMP") and a fork pool waits for ever
+        # floquet.max_multiplier), a forked child that enters a parallel region is terminated by
+        # numba's OpenMP layer ("fork() called from a process already using GNU OpenMP") and a
+        # fork pool waits for ever.  The children call the serial Floquet kernel, which since
+        # issue 12 is compiled apart from the parallel one (floquet._twin: before, the numba cache
+        # could hand them the parallel code); spawn stays, it does not depend on that
         pool = mp.get_context("spawn").Pool(workers)
         results = pool.imap_unordered(_point, jobs, chunksize=1)
     try:
