@@ -22,7 +22,7 @@ import numpy as np
 
 from ..physics.nonlinear.equilibrium import (DEFAULT_MAX_DURATION_S, MIN_NOISE_WINDOWS, SETTLING_RULE,
                                              SETTLING_RULE_VERSION, dynamic_equilibrium)
-from ..physics.nonlinear.fdm import DEFAULT_SCHEME, SCHEMES
+from ..physics.nonlinear.scheme_names import DEFAULT_SCHEME
 from .store import GridMap, MapMismatchError, load_for_riser
 from .catalogue import find_maps, shipped_listing
 from ..physics.model.params import RiserParams
@@ -71,8 +71,6 @@ def equilibrium_map(params: RiserParams, omega_grid=PAPER_OMEGA_GRID, amplitude_
                     segments: int = 400, workers: int = 2, progress: bool = True,
                     max_duration_s: float = DEFAULT_MAX_DURATION_S, scheme: str = DEFAULT_SCHEME) -> GridMap:
     """Compute the equilibrium map (parallel over ``workers`` processes; progress on stderr)."""
-    if scheme not in SCHEMES:
-        raise ValueError(f"scheme must be one of {sorted(SCHEMES)}, got {scheme!r}")
     om = np.asarray(omega_grid, dtype=float)
     am = np.asarray(amplitude_grid, dtype=float)
     if om.ndim != 1 or am.ndim != 1 or om.size < 2 or am.size < 2:

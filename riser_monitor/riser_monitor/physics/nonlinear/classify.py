@@ -40,7 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import eigvals_banded
 
-from .fdm import Discretization, discretization_for
+from .fdm import DEFAULT_SCHEME, Discretization, discretization_for
 from ..model.params import RiserParams
 from ..model.regime import Regime
 from ..model.tension import tension_model_for
@@ -90,12 +90,12 @@ class BucklingCheck:
 
 
 def buckling_check(params: RiserParams, omega_rad_s: float, amplitude_m: float,
-                   segments: int = 400, scheme: str | None = None) -> BucklingCheck:
+                   segments: int = 400, scheme: str = DEFAULT_SCHEME) -> BucklingCheck:
     """Frozen-tension check for h = a sin(Omega t) with T_d = k a g(z, Omega) sin(Omega t).
 
     ``g`` from the tension seam (``harmonic_shape``); both extremes sin = -1 (set-down for
     g > 0) and sin = +1 are checked, so a model with a phase-reversed g is covered as well.
-    The operator is that of ``scheme`` (``fdm.discretization_for``; default: the default scheme's).
+    The operator is that of ``scheme`` (``fdm.discretization_for``).
     """
     disc = discretization_for(params, segments, scheme)
     model = tension_model_for(params)

@@ -196,14 +196,13 @@ class Discretization:
         return ab
 
 
-def discretization_for(params: RiserParams, segments: int, scheme: str | None = None) -> "Discretization":
-    """The uniform-grid operator of ``scheme`` (default ``DEFAULT_SCHEME``): what the frozen-tension
-    checks (static buckling, modes) use beside that scheme's simulator.  Graded schemes get the
-    uniform second-order grid (their own grid needs a GradedGrid)."""
-    name = DEFAULT_SCHEME if scheme is None else scheme
-    if name not in SCHEMES:
+def discretization_for(params: RiserParams, segments: int, scheme: str = DEFAULT_SCHEME) -> "Discretization":
+    """The uniform-grid operator of ``scheme``: what the frozen-tension checks (static buckling,
+    modes) use beside that scheme's simulator.  Graded schemes get the uniform second-order grid
+    (their own grid needs a GradedGrid)."""
+    if scheme not in SCHEMES:
         raise ValueError(f"scheme must be one of {sorted(SCHEMES)}, got {scheme!r}")
-    cls = getattr(getattr(SCHEMES[name], "simulator", None), "discretization", Discretization)
+    cls = getattr(getattr(SCHEMES[scheme], "simulator", None), "discretization", Discretization)
     return cls.build(params, segments)
 
 
@@ -1154,11 +1153,10 @@ class RiserSimulator:
         return self.params.static_tension_n(self.disc.z_m) + self.dynamic_tension_n
 
 
-def compile_kernel(scheme: str | None = None) -> float:
-    """Compile (or load from cache) the numba kernel of ``scheme`` (default: the default
-    scheme's); returns the seconds it took."""
+def compile_kernel(scheme: str = DEFAULT_SCHEME) -> float:
+    """Compile (or load from cache) the numba kernel of ``scheme``; returns the seconds it took."""
     t = time.perf_counter()
-    sim = RiserSimulator(RiserParams(), segments=8, scheme=DEFAULT_SCHEME if scheme is None else scheme)
+    sim = RiserSimulator(RiserParams(), segments=8, scheme=scheme)
     sim.advance(sim.dt_s * 2, 0.0)
     return time.perf_counter() - t
 
