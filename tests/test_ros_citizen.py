@@ -324,3 +324,40 @@ def test_the_executables_and_the_monitor_start_active(ros, maps):
                                                "alarm"}
     probe = ros.create_node("lifecycle_probe")
     assert all(Lifecycle(ros, probe, n.get_name()).state() == "active" for n in managed)
+
+
+def test_a_destroyed_managed_node_leaves_the_graph_at_once_not_at_the_next_garbage_collection(
+        ros, maps):
+    """rclpy's LifecycleNode leaves its state machine (which owns <node>/change_state ...) to the
+    garbage collector.  Left so, a destroyed monitor node stayed in the graph, answered discovery
+    and was torn down by a later collection in the middle of another test (the service then
+    looked unavailable for 30 s: a CI failure).  With collection held off, it must still go."""
+    import gc
+
+    from riser_monitor.nodes.alarm import AlarmNode
+    from riser_monitor.nodes.stability import StabilityNode
+    observer = ros.create_node("graph_observer")
+
+    def in_graph(name):
+        return any(n == name for n, _ in observer.get_node_names_and_namespaces())
+
+    nodes = [StabilityNode(context=ros.context, parameter_overrides=[
+                 P("floquet_map_path", maps["table1"]), P("use_equilibrium_map", False)]),
+             AlarmNode(context=ros.context)]
+    for node in nodes:
+        ros.executor.add_node(node)
+    assert ros.spin_until(lambda: in_graph("stability") and in_graph("alarm"), timeout_s=10.0)
+    ros.spin_for(0.3)                    # the lifecycle services have been waited on
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        for node in nodes:
+            ros.executor.remove_node(node)
+            node.destroy_node()
+        gone = ros.spin_until(lambda: not in_graph("stability") and not in_graph("alarm"),
+                              timeout_s=10.0)
+        left = sorted(n for n, _ in observer.get_node_names_and_namespaces())
+    finally:
+        if was_enabled:
+            gc.enable()
+    assert gone, left

@@ -165,7 +165,14 @@ class ManagedNode(LifecycleNode):
         self.active = False
         self._release_all()
         self.diagnostics.destroy()
-        return super().destroy_node()
+        done = super().destroy_node()
+        # rclpy's LifecycleNode (jazzy) leaves its rcl_lifecycle state machine, which owns the
+        # node's <node>/change_state, get_state, ... services, to the garbage collector: until
+        # then the "destroyed" node stays in the graph and answers discovery, and a later
+        # collection tears it down at any moment (ros2/rclpy#1710 is the like case of a plain
+        # node).  Destroyed here, the node leaves the graph now.
+        self._state_machine.destroy_when_not_in_use()
+        return done
 
     # ---- internals ------------------------------------------------------------------------
     def _pause(self) -> None:
