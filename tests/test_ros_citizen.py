@@ -3,6 +3,8 @@ SetParameters service, /diagnostics and riser/alarm from start-up, late joiners,
 transitions through the lifecycle services.  Real nodes on real DDS, in-process (``ros``)."""
 from __future__ import annotations
 
+import contextlib
+import gc
 import time
 
 import numpy as np
@@ -326,38 +328,66 @@ def test_the_executables_and_the_monitor_start_active(ros, maps):
     assert all(Lifecycle(ros, probe, n.get_name()).state() == "active" for n in managed)
 
 
+
+@contextlib.contextmanager
+def garbage_collection_held_off():
+    """No cyclic garbage collection inside (what frees a node nobody destroyed, at a random time)."""
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
+
+
+def node_names(node) -> list:
+    return sorted(n for n, _ in node.get_node_names_and_namespaces())
+
+
 def test_a_destroyed_managed_node_leaves_the_graph_at_once_not_at_the_next_garbage_collection(
         ros, maps):
     """rclpy's LifecycleNode leaves its state machine (which owns <node>/change_state ...) to the
     garbage collector.  Left so, a destroyed monitor node stayed in the graph, answered discovery
     and was torn down by a later collection in the middle of another test (the service then
     looked unavailable for 30 s: a CI failure).  With collection held off, it must still go."""
-    import gc
-
     from riser_monitor.nodes.alarm import AlarmNode
     from riser_monitor.nodes.stability import StabilityNode
     observer = ros.create_node("graph_observer")
-
-    def in_graph(name):
-        return any(n == name for n, _ in observer.get_node_names_and_namespaces())
-
     nodes = [StabilityNode(context=ros.context, parameter_overrides=[
                  P("floquet_map_path", maps["table1"]), P("use_equilibrium_map", False)]),
              AlarmNode(context=ros.context)]
     for node in nodes:
         ros.executor.add_node(node)
-    assert ros.spin_until(lambda: in_graph("stability") and in_graph("alarm"), timeout_s=10.0)
+    assert ros.spin_until(lambda: {"stability", "alarm"} <= set(node_names(observer)), 10.0)
     ros.spin_for(0.3)                    # the lifecycle services have been waited on
-    was_enabled = gc.isenabled()
-    gc.disable()
-    try:
+    with garbage_collection_held_off():
         for node in nodes:
             ros.executor.remove_node(node)
             node.destroy_node()
-        gone = ros.spin_until(lambda: not in_graph("stability") and not in_graph("alarm"),
-                              timeout_s=10.0)
-        left = sorted(n for n, _ in observer.get_node_names_and_namespaces())
-    finally:
-        if was_enabled:
-            gc.enable()
-    assert gone, left
+        gone = ros.spin_until(lambda: not {"stability", "alarm"} & set(node_names(observer)), 10.0)
+        assert gone, node_names(observer)
+
+
+@pytest.mark.parametrize("which", ["stability, map of another riser", "replay, no bag"])
+def test_a_node_refused_at_construction_leaves_no_trace_in_the_graph(ros, maps, which):
+    """A constructor that raises (autostart refused, a bad parameter) destroys the node it made:
+    nobody else could (the caller never gets the object), and left to the garbage collector the
+    node stayed in the graph with its services (the same failure as above)."""
+    from riser_monitor.nodes.replay import ReplayNode
+    from riser_monitor.nodes.stability import StabilityNode
+    observer = ros.create_node("graph_observer")
+    name, build = {
+        "stability, map of another riser": ("stability", lambda: StabilityNode(
+            context=ros.context, parameter_overrides=[P("floquet_map_path", maps["table1"]),
+                                                      P("riser.a1", OTHER.a1)])),
+        "replay, no bag": ("replay", lambda: ReplayNode(context=ros.context)),
+    }[which]
+    with garbage_collection_held_off():
+        # the exception is kept (as a caller that reports it keeps it): its traceback holds
+        # the half-built node, which must be gone all the same
+        with pytest.raises(ValueError) as refused:        # MapMismatchError is a ValueError
+            build()
+        ros.spin_for(0.5)
+        gone = ros.spin_until(lambda: name not in node_names(observer), 10.0)
+        assert gone, (node_names(observer), str(refused.value))

@@ -11,7 +11,9 @@ with a message naming it.
 """
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import functools
 import math
 import sys
 from pathlib import Path
@@ -42,6 +44,36 @@ MARKER_TOPIC = "riser/markers"
 DIAGNOSTICS_TOPIC = "/diagnostics"
 
 INPUT_TYPES = ("pointstamped", "float64")
+
+def destroy_node_entities(node) -> None:
+    """Destroy what rclpy made for ``node`` (its rcl node, topics, services, timers; for a
+    lifecycle node also the state machine that owns <node>/change_state, get_state, ...), even
+    for a node whose constructor did not finish.  rclpy's LifecycleNode (jazzy) leaves that state
+    machine to the garbage collector, and a node whose constructor raised is destroyed by nobody:
+    left so, the node stays in the graph, answers discovery, and a later collection tears its
+    services down at any moment (in the test suite: in the middle of another test)."""
+    from rclpy.node import Node
+    with contextlib.suppress(Exception):
+        Node.destroy_node(node)
+    machine = getattr(node, "_state_machine", None)
+    if machine is not None:
+        with contextlib.suppress(Exception):
+            machine.destroy_when_not_in_use()
+
+
+def destroyed_on_failure(init):
+    """For a node class's ``__init__``: if it raises, the node is destroyed
+    (``destroy_node_entities``) before the exception goes on, so that a refused node leaves
+    the graph at once."""
+    @functools.wraps(init)
+    def wrapped(self, *args, **kwargs):
+        try:
+            init(self, *args, **kwargs)
+        except BaseException:
+            destroy_node_entities(self)
+            raise
+    return wrapped
+
 
 def reliable_qos(depth: int = 10) -> QoSProfile:
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,

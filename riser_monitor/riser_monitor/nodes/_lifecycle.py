@@ -42,6 +42,7 @@ class ManagedNode(LifecycleNode):
 
     TASK = ""                 # its /diagnostics task (monitor/health.py)
 
+    @c.destroyed_on_failure
     def __init__(self, node_name: str, *, autostart: bool | None = None, **kwargs):
         super().__init__(node_name, **kwargs)
         self.configured = False
@@ -166,12 +167,7 @@ class ManagedNode(LifecycleNode):
         self._release_all()
         self.diagnostics.destroy()
         done = super().destroy_node()
-        # rclpy's LifecycleNode (jazzy) leaves its rcl_lifecycle state machine, which owns the
-        # node's <node>/change_state, get_state, ... services, to the garbage collector: until
-        # then the "destroyed" node stays in the graph and answers discovery, and a later
-        # collection tears it down at any moment (ros2/rclpy#1710 is the like case of a plain
-        # node).  Destroyed here, the node leaves the graph now.
-        self._state_machine.destroy_when_not_in_use()
+        c.destroy_node_entities(self)    # the lifecycle state machine too (rclpy leaves it to the GC)
         return done
 
     # ---- internals ------------------------------------------------------------------------

@@ -42,6 +42,7 @@ SERVICE_TIMEOUT_S = 10.0
 
 
 class DashboardNode(Node):
+    @c.destroyed_on_failure
     def __init__(self, **kwargs):
         super().__init__(kwargs.pop("node_name", "dashboard"), **kwargs)
         values = c.declare_fields(self, DashboardConfig, "dashboard.", node_name="dashboard")

@@ -53,6 +53,7 @@ STATUS_PERIOD_RANGE_S = (0.1, 3600.0)
 class MonitorNode(Node):
     """The status line: subscribes riser/alarm and riser/state, logs a concise summary."""
 
+    @c.destroyed_on_failure
     def __init__(self, **kwargs):
         super().__init__(kwargs.pop("node_name", "monitor"), **kwargs)
         self.synthetic = c.declare(self, "synthetic", True,

@@ -48,6 +48,7 @@ from riser_monitor.bag.config import CONFIG_TOPIC, CONFIG_TYPE
 from riser_monitor.bag.qos import profile_from_rclpy
 from riser_monitor.bag.schema import DefinitionSource, normalize_type_name
 from riser_monitor.bag.writer import BagWriter, WriterOptions
+from riser_monitor.nodes._common import destroyed_on_failure
 
 DEFAULT_TOPICS = ["platform/heave", "heave/estimate", "heave/sea_state", "riser/stability", "riser/state",
                   "riser/alarm", "riser/fatigue", "/diagnostics", CONFIG_TOPIC]
@@ -96,6 +97,7 @@ def default_output() -> str:
 class RecorderNode(Node):
     """Record topics to MCAP; see the module docstring."""
 
+    @destroyed_on_failure
     def __init__(self, node_name: str = "record", **kwargs):
         super().__init__(node_name, **kwargs)
         def p(name, default, description):

@@ -79,11 +79,13 @@ def _make_node_class():
     from rclpy.node import Node
     from rosgraph_msgs.msg import Clock
 
+    from riser_monitor.nodes._common import destroyed_on_failure
     from riser_monitor.nodes.record import message_class
 
     class ReplayNode(Node):
         """Publish a bag's messages on their topics with the recorded timing."""
 
+        @destroyed_on_failure
         def __init__(self, node_name: str = "replay", **kwargs):
             super().__init__(node_name, **kwargs)
 

@@ -24,6 +24,7 @@ SOURCES = ("harmonic", "harmonic_noise", "irregular", "scenario")
 
 
 class SyntheticHeaveNode(Node):
+    @c.destroyed_on_failure
     def __init__(self, **kwargs):
         super().__init__(kwargs.pop("node_name", "synthetic_heave"), **kwargs)
         kind = c.declare(self, "source", "harmonic", "heave source", read_only=True,
