@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import contextlib
 import fcntl
+import gc
 import os
 import tempfile
 import time
@@ -149,6 +150,10 @@ class RosHarness:
         self._nodes.clear()
         with contextlib.suppress(Exception):
             self.executor.shutdown(timeout_sec=1.0)
+        # anything of this test's that only the garbage collector frees (a node object in a
+        # reference cycle that the test made but did not adopt) goes now, while its context is
+        # still valid, not at a random moment of a later test
+        gc.collect()
 
 
 @contextlib.contextmanager
