@@ -55,6 +55,11 @@ def destroy_node_entities(node) -> None:
     from rclpy.node import Node
     with contextlib.suppress(Exception):
         Node.destroy_node(node)
+    destroy_lifecycle_state_machine(node)
+
+
+def destroy_lifecycle_state_machine(node) -> None:
+    """End the rcl_lifecycle state machine of a lifecycle node (none: nothing to do)."""
     machine = getattr(node, "_state_machine", None)
     if machine is not None:
         with contextlib.suppress(Exception):

@@ -167,7 +167,7 @@ class ManagedNode(LifecycleNode):
         self._release_all()
         self.diagnostics.destroy()
         done = super().destroy_node()
-        c.destroy_node_entities(self)    # the lifecycle state machine too (rclpy leaves it to the GC)
+        c.destroy_lifecycle_state_machine(self)    # rclpy leaves it to the garbage collector
         return done
 
     # ---- internals ------------------------------------------------------------------------
