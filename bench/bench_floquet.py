@@ -14,7 +14,10 @@
   before issue 12) interleaved in this process; the two maps must be equal bit for bit (checked);
   with ``--quick`` the 211 x 101 figure is extrapolated by the RK8 step count (said so);
 * converged default (``stability_maps.converged_floquet_map``: modal N = 16 plus the linearized
-  FD cells a > a_cr, Omega <= 1 rad/s; ``--no-converged`` skips it: it is the long one);
+  FD cells a > a_cr, Omega <= 1 rad/s; ``--no-converged`` skips it: it is the long one), with
+  its FD rows in ``--workers`` one-thread worker processes (``analysis maps``' default: one per
+  CPU) and, interleaved, in this process (``workers=0``: the FD rows' path before the workers);
+  wall seconds only (the workers' CPU is not this process's);
 * profile by operation count (where the time of the modal kernel goes): RK8 steps over the
   grid, the share of cells where MIN_STEPS binds, multiply-adds per step in the force
   (diag(w2) + e cos G) Y, in the stage sums and in the update.
@@ -38,6 +41,8 @@ def main(argv=None) -> int:
     ap.add_argument("--baseline-points", type=int, default=24)
     ap.add_argument("--repeat", type=int, default=1)
     ap.add_argument("--no-converged", action="store_true", help="skip the converged default set")
+    ap.add_argument("--workers", type=int, default=None,
+                    help="worker processes for the converged set's FD rows (default: one per CPU)")
     ap.add_argument("--min-steps-option", type=int, default=None, metavar="K",
                     help="also time the NUMBER-CHANGING option MIN_STEPS -> K and count its verdict "
                          "differences against the reference kernel's maps (not the default)")
@@ -93,16 +98,6 @@ def main(argv=None) -> int:
               f"cells; multiply-adds per step: force {force} ({force / tot * 100:.0f} %), stage sums "
               f"{stage} ({stage / tot * 100:.0f} %), update {update} ({update / tot * 100:.0f} %); "
               f"{steps.sum() * tot * 3 / 1e9:.1f} GMAC for the three panels")
-
-    def run_set(make):
-        walls, cpus = [], []
-        for _ in range(args.repeat):
-            t, c = time.perf_counter(), time.process_time()
-            for p in panels:
-                make(p)
-            walls.append(time.perf_counter() - t)
-            cpus.append(time.process_time() - c)
-        return statistics.median(walls), statistics.median(cpus)
 
     def total_steps(n_modes, omega, amp):
         return sum(int(sum(hs.steps_per_half_period(o, amp).sum() for o in omega))
@@ -161,9 +156,25 @@ def main(argv=None) -> int:
               f"({quiet:.1f} s, {quiet / goal:.1f}x the goal)", flush=True)
     if not args.no_converged:
         from riser_monitor.maps.stability_maps import converged_floquet_map
-        t, c = run_set(lambda p: converged_floquet_map(p, om, am, progress=False))
-        print(f"converged default set {n_om} x {n_a} (modal N = {floquet.DEFAULT_N_MODES} + FD cells): "
-              f"{t:.2f} s wall, {c:.2f} s CPU", flush=True)
+        workers = args.workers or os.cpu_count() or 1
+        res, charts = {workers: [], 0: []}, {}
+        for _ in range(args.repeat):       # interleaved: worker processes, this process, ...
+            for w in res:
+                t = time.perf_counter()
+                charts[w] = [converged_floquet_map(p, om, am, progress=False, workers=w) for p in panels]
+                res[w].append(time.perf_counter() - t)
+        tw, t0 = statistics.median(res[workers]), statistics.median(res[0])
+        flips = sum(int((a.variables["unstable"] != b.variables["unstable"]).sum())
+                    for a, b in zip(charts[workers], charts[0]))
+        same = all(np.array_equal(a.variables["max_multiplier"], b.variables["max_multiplier"])
+                   for a, b in zip(charts[workers], charts[0]))
+        print(f"converged default set {n_om} x {n_a} (modal N = {floquet.DEFAULT_N_MODES} + FD cells), "
+              f"medians of {args.repeat}: FD rows in {workers} one-thread worker processes (analysis maps) "
+              f"{tw:.2f} s wall; in this process (workers = 0, the path before the worker rows) {t0:.2f} s "
+              f"wall; speed-up {t0 / tw:.2f}x; verdicts differing {flips}, |mu| bit-identical: {same}",
+              flush=True)
+        print(f"  goal (converged default within 30 s): {'MET' if tw <= 30.0 else 'MISSED'} "
+              f"({tw:.1f} s, {tw / 30.0:.1f}x the goal)", flush=True)
     print(f"cpu count {os.cpu_count()}, numba threads {__import__('numba').get_num_threads()}, "
           f"load average at start {load0:.1f}, at end {os.getloadavg()[0]:.1f}")
     return 0

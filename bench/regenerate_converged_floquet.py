@@ -16,7 +16,6 @@ with the last), computed by ``--workers`` processes; each finished slice is save
 from __future__ import annotations
 
 import argparse
-import multiprocessing
 import sys
 import time
 from pathlib import Path
@@ -31,8 +30,8 @@ from riser_monitor.physics.linear.buckling import critical_set_down_m  # noqa: E
 
 
 def _chunk(job):
-    """Converged map of one Omega slice (a worker process: spawned, so numba's thread pool is its
-    own); saved to ``part`` (reused if it exists)."""
+    """Converged map of one Omega slice in a worker process (``stability_maps.fd_worker_pool``:
+    spawned, one thread); saved to ``part`` (reused if it exists)."""
     name, lo, hi, part = job
     if part.is_file():
         grid = GridMap.load(part)
@@ -46,7 +45,8 @@ def _chunk(job):
                  variables={k: v[lo:hi] for k, v in modal.variables.items()}, params=modal.params,
                  metadata=dict(modal.metadata), units=dict(modal.units))
     grid = sm.converged_floquet_map(spec.params, sl.omega_rad_s, sl.amplitude_m,
-                                    int(modal.metadata["n_modes"]), label=f"{name}[{lo}:{hi}]", modal=sl)
+                                    int(modal.metadata["n_modes"]), label=f"{name}[{lo}:{hi}]", modal=sl,
+                                    workers=0)
     grid.save(part)
     return grid
 
@@ -97,7 +97,7 @@ def main(argv=None) -> int:
         (args.out_dir / "parts").mkdir(exist_ok=True)
         jobs = [(name, cuts[k], cuts[k + 1], args.out_dir / "parts" / f"{name}_{cuts[k]}_{cuts[k + 1]}.nc")
                 for k in range(len(cuts) - 1)]
-        with multiprocessing.get_context("spawn").Pool(args.workers) as pool:
+        with sm.fd_worker_pool(args.workers) as pool:   # one thread each (7x faster than without)
             grid = _merge(pool.map(_chunk, jobs, chunksize=1))
         grid.metadata["figure"] = spec.figure
         grid.metadata["label"] = spec.label

@@ -68,6 +68,7 @@ def test_floquet_json_verdicts():
     ("buckling", "--param", "k"),
     ("maps", "--only", "nosuch"),
     ("maps", "--method", "modal"),          # would overwrite the shipped converged maps
+    ("maps", "--workers", "0"),
 ])
 def test_bad_arguments_exit_with_code_2_and_an_error_line(args):
     proc = run_analysis(*args)
@@ -92,3 +93,17 @@ def test_maps_regenerates_a_small_map_with_progress(tmp_path):
     assert grid.metadata["n_modes"] == 4
     assert grid.metadata["map_method"] == "converged"     # k/2: a_cr > 5 m, no FD cells
     assert grid.metadata["fd_cells"] == 0
+
+
+def test_maps_computes_the_fd_cells_in_the_worker_processes_asked_for(tmp_path):
+    """Issue 12 (speed): ``--workers`` sets the processes of the converged maps' FD rows; the map
+    records how many ran (here 2 FD rows, Omega = 0.1 and 0.8 rad/s at a = 5 m > a_cr)."""
+    proc = run_analysis("maps", "--out-dir", str(tmp_path), "--only", "floquet_a1_13500",
+                        "--n-omega", "4", "--n-amplitude", "3", "--modes", "4", "--workers", "2",
+                        "--no-plots", "--json")
+    assert proc.returncode == 0, proc.stderr
+    assert "2 worker processes" in proc.stderr
+    from riser_monitor.maps.store import GridMap
+    grid = GridMap.load(json.loads(proc.stdout)["maps"]["floquet_a1_13500"])
+    assert grid.metadata["fd_cells"] == 2 and grid.metadata["fd_workers"] == 2
+    assert grid.variables["fd_cell"][:2, 2].tolist() == [1, 1]

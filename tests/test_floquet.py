@@ -218,6 +218,27 @@ def test_converged_map_says_unstable_where_sixteen_modes_say_stable_above_a_cr()
     assert g.metadata["map_method"] == "converged" and g.metadata["fd_segments"] == 400
 
 
+def test_the_converged_chart_does_not_depend_on_how_many_worker_processes_compute_it():
+    """Issue 12 (speed): each FD row (its power iteration, then its cells' eigen-solves) is
+    computed whole by one spawned worker held to one thread, so 1 and 2 workers and this process
+    (workers = 0) give the same chart bit for bit, power-iteration and eigen-solved cells alike;
+    the workers' thread settings do not leak into this process's environment."""
+    import os
+    from riser_monitor.maps.stability_maps import _WORKER_THREAD_VARIABLES, converged_floquet_map
+    before = {k: os.environ.get(k) for k in _WORKER_THREAD_VARIABLES}
+    om, am = [0.2, 0.36, 0.85, 1.6], [3.0, 3.3, 3.75, 4.45]
+    charts = {w: converged_floquet_map(RiserParams(), om, am, progress=False, workers=w) for w in (0, 1, 2)}
+    status = charts[1].variables["fd_converged"][charts[1].variables["fd_cell"] == 1]
+    assert {1, 2, 3} <= set(status.tolist())        # both power-iteration stops and the eigen-solve
+    for w in (0, 2):
+        for name, values in charts[1].variables.items():
+            assert np.array_equal(charts[w].variables[name], values), (w, name)
+        assert charts[w].metadata["fd_eigen_cells"] == charts[1].metadata["fd_eigen_cells"] > 0
+    assert {k: os.environ.get(k) for k in _WORKER_THREAD_VARIABLES} == before
+    with pytest.raises(ValueError, match="workers"):
+        converged_floquet_map(RiserParams(), om, am, progress=False, workers=-1)
+
+
 def test_eigen_solve_of_the_period_map_settles_where_power_iteration_does_not():
     """Issue 12: at (0.2 rad/s, 3.75 m, A1 = 13.5e3, S = 40) the two dominant multipliers of the
     linearized FD scheme have equal modulus (a complex pair, 0.449), so the power iteration has

@@ -31,6 +31,9 @@ def add_parser(subparsers):
     p.add_argument("--only", action="append", default=None, metavar="NAME",
                    help="regenerate only this map (repeatable): floquet_a1_6750, floquet_a1_13500, "
                         "floquet_a1_27000, floquet_k_half, floquet_k_double, buckling_f_k")
+    p.add_argument("--workers", type=positive_int, default=None,
+                   help="worker processes for the converged maps' FD cells (default: one per CPU; "
+                        "the maps do not depend on it)")
     p.add_argument("--plots-only", action="store_true", help="only redraw the PNGs from existing maps")
     p.add_argument("--no-plots", action="store_true", help="do not draw PNGs")
     p.set_defaults(func=run, _parser=p)
@@ -57,7 +60,7 @@ def run(parser, args) -> int:
     if not args.plots_only:
         written = sm.generate_maps(out_dir=out_dir, n_modes=args.modes, n_omega=args.n_omega,
                                    n_amplitude=args.n_amplitude, names=args.only, progress=True,
-                                   method=args.method)
+                                   method=args.method, workers=args.workers)
     pngs = []
     if not args.no_plots:
         try:

@@ -25,6 +25,10 @@ recomputes the paper's five; ``bench/generate_extensible_maps.py`` the extensibl
 """
 from __future__ import annotations
 
+import contextlib
+import functools
+import multiprocessing as mp
+import os
 import sys
 import time
 from dataclasses import dataclass
@@ -61,6 +65,7 @@ FD_STATUS_EIGEN = 3                   # fd_converged of a cell solved by fd_lead
 FD_EIGEN_BAND = 0.05                  # ... and where the power iteration's |ln mu| < this (5 %)
 
 __all__ = ["MapSpec", "floquet_map_specs", "converged_floquet_map", "eigen_solve_unconverged_cells",
+           "fd_worker_pool",
            "MAP_METHODS", "shipped_map_path", "load_floquet_map", "find_floquet_map_path",
            "load_buckling_map", "generate_maps", "MapMismatchError", "MAPS_DIR"]
 
@@ -152,7 +157,7 @@ def _stderr(msg: str) -> None:
 def converged_floquet_map(params: RiserParams, omega_grid, amplitude_grid,
                           n_modes: int | None = None, segments: int = FD_SEGMENTS,
                           progress: bool = True, label: str = "floquet map",
-                          modal: GridMap | None = None) -> GridMap:
+                          modal: GridMap | None = None, workers: int = 1) -> GridMap:
     """Floquet chart with a converged verdict in every cell (issue 12).
 
     Cells with a <= a_cr (no static buckling at maximum set-down, eq. 18) or Omega >
@@ -162,17 +167,25 @@ def converged_floquet_map(params: RiserParams, omega_grid, amplitude_grid,
     a > a_cr and Omega <= ``FD_OMEGA_MAX_RAD_S``: |mu|max of the linearized finite-difference
     system (``fd_max_multipliers``, S segments, power iteration); where the power iteration
     has not settled after ``FD_MAX_PERIODS`` (dominant multipliers of equal or nearly equal
-    modulus: mu, -mu, complex pairs), the leading multipliers by an eigen-solve of the
-    one-period map (``eigen_solve_unconverged_cells``: ARPACK, dense if that fails).  Extra
-    variables: ``fd_cell`` (1 where the FD value is used), ``max_multiplier_modal`` (the modal
-    value everywhere), ``fd_converged`` (FD cells: 1 |mu| within ``FD_RTOL``, 2 verdict settled
-    (``FD_VERDICT_FACTOR``), 3 eigen-solve; 1 in modal cells).  ``modal``: an already computed
-    modal map of this riser on these axes with these N (e.g. the shipped one: the same
-    numbers) instead of recomputing it.
+    modulus: mu, -mu, complex pairs) or its |ln mu| < ``FD_EIGEN_BAND``, the leading multipliers
+    by an eigen-solve of the one-period map (``fd_leading_multipliers``: ARPACK, dense if that
+    fails).  Extra variables: ``fd_cell`` (1 where the FD value is used),
+    ``max_multiplier_modal`` (the modal value everywhere), ``fd_converged`` (FD cells: 1 |mu|
+    within ``FD_RTOL``, 2 verdict settled (``FD_VERDICT_FACTOR``), 3 eigen-solve; 1 in modal
+    cells).  ``modal``: an already computed modal map of this riser on these axes with these N
+    (e.g. the shipped one: the same numbers) instead of recomputing it.
+
+    ``workers``: the FD rows (one Omega each: its power iteration, then its cells' eigen-solves)
+    go to that many spawned worker processes with one thread each (``fd_worker_pool``), so the
+    numbers do not depend on how many there are, nor on the BLAS threads of this process (ARPACK's
+    last bits do); rows are independent, each is computed whole by one worker.  ``workers=0``: in
+    this process, with its numba and BLAS threads (for a caller that is such a worker itself,
+    e.g. ``bench/regenerate_converged_floquet.py``'s slices).
     """
     from ..physics.linear import floquet
-    from ..physics.linear.fd_floquet import fd_max_multipliers
 
+    if int(workers) < 0:
+        raise ValueError(f"workers must be >= 0, got {workers!r}")
     n_req = floquet.DEFAULT_N_MODES if n_modes is None else int(n_modes)
     if modal is None:
         grid = floquet.stability_map(params, omega_grid, amplitude_grid, n_modes, progress=progress,
@@ -192,18 +205,27 @@ def converged_floquet_map(params: RiserParams, omega_grid, amplitude_grid,
     fd_conv = np.ones(modal.shape, dtype=np.int32)
     t0 = time.perf_counter()
     fd_rows = np.flatnonzero(grid.omega_rad_s <= FD_OMEGA_MAX_RAD_S + 1e-9) if fd_cols.size else []
-    for count, i in enumerate(fd_rows, 1):
-        row = fd_max_multipliers(params, float(grid.omega_rad_s[i]), am[fd_cols], segments,
-                                 block=FD_BLOCK, rtol=FD_RTOL, max_periods=FD_MAX_PERIODS,
-                                 verdict_factor=FD_VERDICT_FACTOR, cfl=FD_CFL,
-                                 design_heave_m=float(am.max()))
-        mm[i, fd_cols] = row.max_multiplier
-        fd_cell[i, fd_cols] = 1
-        fd_conv[i, fd_cols] = row.status.astype(np.int32)
-        if progress:
-            print(f"\r{label} (FD, a > {a_cr:.3f} m): {count}/{len(fd_rows)} frequencies, "
-                  f"{time.perf_counter() - t0:.1f} s", end="" if count < len(fd_rows) else "\n",
-                  file=sys.stderr, flush=True)
+    jobs = [(int(i), params, float(grid.omega_rad_s[i]), am[fd_cols], int(segments), float(am.max()))
+            for i in fd_rows]
+    n_eigen = n_dense = 0
+    n_workers = min(int(workers), len(jobs))
+    with contextlib.ExitStack() as stack:
+        if n_workers:
+            rows = stack.enter_context(fd_worker_pool(n_workers)).imap_unordered(_fd_row_job, jobs,
+                                                                                  chunksize=1)
+        else:
+            rows = map(functools.partial(_fd_row_job, parallel=True), jobs)
+        for count, (i, mu, status, dense) in enumerate(rows, 1):
+            mm[i, fd_cols] = mu
+            fd_cell[i, fd_cols] = 1
+            fd_conv[i, fd_cols] = status
+            n_eigen += int(np.sum(status == FD_STATUS_EIGEN))
+            n_dense += dense
+            if progress:
+                print(f"\r{label} (FD, a > {a_cr:.3f} m, {n_workers or 'no'} worker processes): "
+                      f"{count}/{len(jobs)} frequencies, {n_eigen} eigen-solved cells, "
+                      f"{time.perf_counter() - t0:.1f} s", end="" if count < len(jobs) else "\n",
+                      file=sys.stderr, flush=True)
     unstable = (mm > 1.0 + floquet.STABILITY_TOLERANCE).astype(np.int32)
     meta = {k: v for k, v in grid.metadata.items() if k in (
         "n_modes", "basis_size", "tension_model", "method", "step_phase_rad", "stability_tolerance",
@@ -231,49 +253,139 @@ def converged_floquet_map(params: RiserParams, omega_grid, amplitude_grid,
         "fd_cells": int(fd_cell.sum()),
         "fd_unconverged_cells": int(np.sum((fd_cell == 1) & (fd_conv == 0))),
         "fd_verdict_only_cells": int(np.sum((fd_cell == 1) & (fd_conv == 2))),
+        **_EIGEN_METADATA,
+        "fd_eigen_cells": n_eigen,
+        "fd_eigen_dense_cells": n_dense,
+        "fd_workers": n_workers,
         "compute_seconds": round(float(grid.metadata["compute_seconds"]) + time.perf_counter() - t0, 3),
     })
-    power = GridMap(kind="floquet", omega_rad_s=grid.omega_rad_s, amplitude_m=am,
-                    variables={"max_multiplier": mm, "unstable": unstable, "fd_cell": fd_cell,
-                               "max_multiplier_modal": modal, "fd_converged": fd_conv},
-                    params=params, metadata=meta,
-                    units={"max_multiplier": "1", "unstable": "1", "fd_cell": "1",
-                           "max_multiplier_modal": "1", "fd_converged": "1"})
-    return eigen_solve_unconverged_cells(power, progress=progress, label=label)
+    return GridMap(kind="floquet", omega_rad_s=grid.omega_rad_s, amplitude_m=am,
+                   variables={"max_multiplier": mm, "unstable": unstable, "fd_cell": fd_cell,
+                              "max_multiplier_modal": modal, "fd_converged": fd_conv},
+                   params=params, metadata=meta,
+                   units={"max_multiplier": "1", "unstable": "1", "fd_cell": "1",
+                          "max_multiplier_modal": "1", "fd_converged": "1"})
+
+
+_EIGEN_METADATA = {
+    "fd_eigen_method": "ARPACK eigs (implicitly restarted Arnoldi, which=LM) on the one-period "
+                       "map of the linear Verlet scheme, dense monodromy eigenvalues if it "
+                       "does not converge; cells where the power iteration did not settle "
+                       "or |ln mu| < fd_eigen_band",
+    "fd_eigen_band": FD_EIGEN_BAND,
+    "fd_eigen_multipliers": FD_EIGEN_MULTIPLIERS,
+    "fd_eigen_tol": FD_EIGEN_TOL,
+    "fd_eigen_krylov": FD_EIGEN_KRYLOV,
+}
+
+#: Thread pools a worker of ``fd_worker_pool`` holds to one thread (numba's, OpenMP's, BLAS's).
+_WORKER_THREAD_VARIABLES = ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS",
+                            "MKL_NUM_THREADS")
+
+
+@contextlib.contextmanager
+def fd_worker_pool(workers: int):
+    """A pool of ``workers`` spawned processes, each held to one thread for the FD cells.
+
+    Spawned, not forked: numba's thread pool is not fork-safe once a parallel kernel has run here
+    (the modal chart).  One thread each: a worker with numba's and OpenBLAS's default pools of
+    one thread per core, times the workers, oversubscribes the cores (measured: 267 s against
+    37 s for the FD cells of the A1 = 13.5e3 chart with 2 workers on 2 cores), and the BLAS
+    thread count changes ARPACK's last bits.  The variables are set in this process's
+    environment only while the workers start (they inherit it)."""
+    saved = {k: os.environ.get(k) for k in _WORKER_THREAD_VARIABLES}
+    os.environ.update({k: "1" for k in _WORKER_THREAD_VARIABLES})
+    try:
+        pool = mp.get_context("spawn").Pool(int(workers))
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+    try:
+        yield pool
+        pool.close()
+    finally:
+        pool.terminate()
+        pool.join()
+
+
+def _fd_row_job(job, parallel: bool = False):
+    """One FD row of ``converged_floquet_map`` (a worker's: serial kernels): (i, |mu|, status,
+    dense solves)."""
+    i, params, omega, amps, segments, design_heave_m = job
+    mu, status, dense = _fd_row(params, omega, amps, segments, design_heave_m, parallel=parallel)
+    return i, mu, status, dense
+
+
+def _fd_row(params: RiserParams, omega_rad_s: float, amplitudes_m, segments: int,
+           design_heave_m: float, parallel: bool = True):
+    """The converged chart's FD cells of one Omega: the power iteration (``fd_max_multipliers``
+    with the map's settings), then the eigen-solve (``_eigen_solve_cell``) of the cells it left
+    unconverged or within ``FD_EIGEN_BAND`` of |mu| = 1.  Returns (|mu| (na,), status (na,) int32,
+    number of dense solves)."""
+    from ..physics.linear.fd_floquet import fd_max_multipliers
+
+    row = fd_max_multipliers(params, omega_rad_s, amplitudes_m, segments, block=FD_BLOCK,
+                             rtol=FD_RTOL, max_periods=FD_MAX_PERIODS,
+                             verdict_factor=FD_VERDICT_FACTOR, cfl=FD_CFL,
+                             design_heave_m=design_heave_m, parallel=parallel)
+    mu = np.array(row.max_multiplier, dtype=float)
+    status = row.status.astype(np.int32)
+    dense = 0
+    for j in np.flatnonzero(_needs_eigen_solve(mu, status)):
+        spec = _eigen_solve_cell(params, omega_rad_s, float(row.amplitude_m[j]), segments, FD_CFL,
+                                 design_heave_m, parallel)
+        mu[j] = spec.max_multiplier
+        status[j] = FD_STATUS_EIGEN
+        dense += spec.method == "dense"
+    return mu, status, dense
+
+
+def _needs_eigen_solve(mu, status):
+    """FD cells to eigen-solve: power iteration unconverged (status 0) or |ln mu| < the band
+    (its estimate, biased low by up to ~2 % where the verdict stop or a slow convergence ratio
+    ended it, could sit on the wrong side of 1); NaN counts as near.  Not those solved already."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        near_one = ~(np.abs(np.log(mu)) >= FD_EIGEN_BAND)
+    return (status != FD_STATUS_EIGEN) & ((status == 0) | near_one)
+
+
+def _eigen_solve_cell(params, omega_rad_s, amplitude_m, segments, cfl, design_heave_m, parallel=True):
+    from ..physics.linear.fd_floquet import fd_leading_multipliers
+
+    return fd_leading_multipliers(params, float(omega_rad_s), float(amplitude_m), int(segments),
+                                  n_multipliers=FD_EIGEN_MULTIPLIERS, tol=FD_EIGEN_TOL,
+                                  krylov_size=FD_EIGEN_KRYLOV, cfl=float(cfl),
+                                  design_heave_m=float(design_heave_m), parallel=parallel)
 
 
 def eigen_solve_unconverged_cells(grid: GridMap, progress: bool = True,
                                   label: str = "floquet map") -> GridMap:
     """The FD cells of a converged map that the power iteration left unconverged
-    (``fd_converged`` 0) or within ``FD_EIGEN_BAND`` of |mu| = 1 (|ln mu| < 0.05: there its
-    estimate, biased low by up to ~2 % where the verdict stop or a slow convergence ratio
-    ended it, could sit on the wrong side of 1), solved by ``fd_leading_multipliers`` (ARPACK
-    on the one-period map, ``FD_EIGEN_MULTIPLIERS`` largest |mu| to ``FD_EIGEN_TOL``; the map's
-    S, cfl and step): ``max_multiplier`` there is |mu|max, ``fd_converged`` 3, ``unstable``
-    recomputed.  Metadata: ``fd_eigen_cells`` (how many), ``fd_eigen_dense_cells`` (of them,
-    where ARPACK failed and the dense monodromy was solved), the settings.  Cells already
-    solved (status 3) are kept, so a map is solved once."""
+    (``fd_converged`` 0) or within ``FD_EIGEN_BAND`` of |mu| = 1 (``_needs_eigen_solve``),
+    solved by ``fd_leading_multipliers`` (ARPACK on the one-period map, ``FD_EIGEN_MULTIPLIERS``
+    largest |mu| to ``FD_EIGEN_TOL``; the map's S, cfl and step): ``max_multiplier`` there is
+    |mu|max, ``fd_converged`` 3, ``unstable`` recomputed.  ``converged_floquet_map`` solves them
+    row by row already; this is for a map saved before (``bench/regenerate_converged_floquet.py``
+    resumes such slices) or made with an older band.  Metadata: ``fd_eigen_cells`` (how many),
+    ``fd_eigen_dense_cells`` (of them, where ARPACK failed and the dense monodromy was solved),
+    the settings.  Cells already solved (status 3) are kept, so a map is solved once."""
     from ..physics.linear import floquet
-    from ..physics.linear.fd_floquet import fd_leading_multipliers
 
     md = grid.metadata
     if md.get("map_method") != "converged":
         raise ValueError("eigen_solve_unconverged_cells needs a converged map (map_method)")
     v = {k: np.array(a) for k, a in grid.variables.items()}
-    with np.errstate(divide="ignore", invalid="ignore"):
-        near_one = ~(np.abs(np.log(v["max_multiplier"])) >= FD_EIGEN_BAND)    # NaN counts as near
-    cells = np.argwhere((v["fd_cell"] == 1) & (v["fd_converged"] != FD_STATUS_EIGEN)
-                        & ((v["fd_converged"] == 0) | near_one))
+    cells = np.argwhere((v["fd_cell"] == 1) & _needs_eigen_solve(v["max_multiplier"], v["fd_converged"]))
     if cells.size == 0 and md.get("fd_eigen_band") == FD_EIGEN_BAND:
         return grid
     t0 = time.perf_counter()
     dense = 0
     for count, (i, j) in enumerate(cells, 1):
-        spec = fd_leading_multipliers(grid.params, float(grid.omega_rad_s[i]),
-                                      float(grid.amplitude_m[j]), int(md["fd_segments"]),
-                                      n_multipliers=FD_EIGEN_MULTIPLIERS, tol=FD_EIGEN_TOL,
-                                      krylov_size=FD_EIGEN_KRYLOV, cfl=float(md["fd_cfl"]),
-                                      design_heave_m=float(grid.amplitude_m.max()))
+        spec = _eigen_solve_cell(grid.params, grid.omega_rad_s[i], grid.amplitude_m[j],
+                                 md["fd_segments"], md["fd_cfl"], grid.amplitude_m.max())
         v["max_multiplier"][i, j] = spec.max_multiplier
         v["fd_converged"][i, j] = FD_STATUS_EIGEN
         dense += spec.method == "dense"
@@ -284,14 +396,7 @@ def eigen_solve_unconverged_cells(grid: GridMap, progress: bool = True,
     v["unstable"] = (v["max_multiplier"] > 1.0 + floquet.STABILITY_TOLERANCE).astype(np.int32)
     meta = {k: val for k, val in md.items() if k != "fd_eigen_solved"}
     meta.update({
-        "fd_eigen_method": "ARPACK eigs (implicitly restarted Arnoldi, which=LM) on the one-period "
-                           "map of the linear Verlet scheme, dense monodromy eigenvalues if it "
-                           "does not converge; cells where the power iteration did not settle "
-                           "or |ln mu| < fd_eigen_band",
-        "fd_eigen_band": FD_EIGEN_BAND,
-        "fd_eigen_multipliers": FD_EIGEN_MULTIPLIERS,
-        "fd_eigen_tol": FD_EIGEN_TOL,
-        "fd_eigen_krylov": FD_EIGEN_KRYLOV,
+        **_EIGEN_METADATA,
         "fd_eigen_cells": int(len(cells)) + int(md.get("fd_eigen_cells", 0)),
         "fd_eigen_dense_cells": dense + int(md.get("fd_eigen_dense_cells", 0)),
         "fd_unconverged_cells": int(np.sum((v["fd_cell"] == 1) & (v["fd_converged"] == 0))),
@@ -304,11 +409,13 @@ def eigen_solve_unconverged_cells(grid: GridMap, progress: bool = True,
 def generate_maps(out_dir: Path | None = None, n_modes: int | None = None,
                   n_omega: int = N_OMEGA, n_amplitude: int = N_AMPLITUDE,
                   names: list[str] | None = None, base: RiserParams | None = None,
-                  progress: bool = True, buckling: bool = True, method: str = "converged") -> dict:
+                  progress: bool = True, buckling: bool = True, method: str = "converged",
+                  workers: int | None = None) -> dict:
     """(Re)compute the shipped maps; returns {name: path}.  Progress lines on stderr.
 
     ``method``: "converged" (default, ``converged_floquet_map``) or "modal" (the Galerkin chart
-    alone, e.g. N = 10 to reproduce the paper's figures)."""
+    alone, e.g. N = 10 to reproduce the paper's figures).  ``workers``: processes for the FD cells
+    of the converged maps (default: one per CPU; the numbers do not depend on it)."""
     from ..physics.linear import floquet
 
     if method not in MAP_METHODS:
@@ -326,7 +433,7 @@ def generate_maps(out_dir: Path | None = None, n_modes: int | None = None,
         t0 = time.perf_counter()
         if method == "converged":
             grid = converged_floquet_map(spec.params, om, am, n_modes, progress=progress,
-                                         label=spec.name)
+                                         label=spec.name, workers=workers or os.cpu_count() or 1)
         else:
             grid = floquet.stability_map(spec.params, om, am, n_modes, progress=progress,
                                          label=spec.name)

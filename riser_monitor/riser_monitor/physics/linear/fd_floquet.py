@@ -46,6 +46,7 @@ from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigs
 
 from ..model.params import RiserParams
 from ..nonlinear.fdm import RiserSimulator, _acceleration_nb as _force  # the one force stencil
+from .floquet import _twin
 
 
 @dataclass(frozen=True)
@@ -240,6 +241,13 @@ def _power_iteration_kernel(b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit, 
     return mu, periods, conv
 
 
+#: The same kernels compiled without threads (their own numba cache entries, ``floquet._twin``),
+#: for worker processes that each take whole rows of a chart (``maps.stability_maps``): the same
+#: operations per amplitude or column in the same order, so the same numbers as the threaded ones.
+_power_iteration_kernel_serial = njit(cache=True)(_twin(_power_iteration_kernel.py_func, "_serial"))
+_period_map_columns_serial = njit(cache=True)(_twin(_period_map_columns.py_func, "_serial"))
+
+
 @dataclass(frozen=True)
 class FdFloquetRow:
     """``fd_max_multipliers`` for the amplitudes of one Omega."""
@@ -260,14 +268,16 @@ class FdFloquetRow:
 def fd_max_multipliers(params: RiserParams, omega_rad_s: float, amplitudes_m, segments: int = 400,
                        *, block: int = 6, rtol: float = 1e-3, max_periods: int = 400,
                        seed: int = 0, verdict_factor: float = 0.0, cfl: float = 0.5,
-                       design_heave_m: float | None = None) -> FdFloquetRow:
+                       design_heave_m: float | None = None, parallel: bool = True) -> FdFloquetRow:
     """``fd_max_multiplier`` for many amplitudes of one Omega on the compiled linear kernel.
 
     ``verdict_factor`` > 0 also stops where the verdict is settled (``_power_iteration_kernel``):
     the maps use 10, which leaves |mu| less accurate than ``rtol`` where the iteration
     converges slowly, but not on the wrong side of 1.  ``cfl``, ``design_heave_m``: the
     simulator's step rule (the maps: 0.9 of the Verlet limit at the chart's largest heave,
-    about 1.85 x the simulator's default step; (omega dt)^2 / 24 <= 0.2 % for omega <= 10 rad/s)."""
+    about 1.85 x the simulator's default step; (omega dt)^2 / 24 <= 0.2 % for omega <= 10 rad/s).
+    ``parallel``: amplitudes in numba threads, or all in this thread (worker processes; the same
+    numbers)."""
     if not (math.isfinite(omega_rad_s) and omega_rad_s > 0):
         raise ValueError(f"omega_rad_s must be finite and > 0, got {omega_rad_s!r}")
     amps = np.ascontiguousarray(np.atleast_1d(np.asarray(amplitudes_m, dtype=float)))
@@ -280,7 +290,8 @@ def fd_max_multipliers(params: RiserParams, omega_rad_s: float, amplitudes_m, se
     period = 2.0 * math.pi / omega_rad_s
     c = params.linear_damping_per_s
     min_periods = (int(math.ceil(math.log(1e4) / (0.5 * c * period))) if c > 0 else max_periods)
-    mu, periods, conv = _power_iteration_kernel(
+    kernel = _power_iteration_kernel if parallel else _power_iteration_kernel_serial
+    mu, periods, conv = kernel(
         *lin.coefficients, amps, float(omega_rad_s), lin.w0, lin.v0, int(block), float(rtol),
         int(min_periods), int(max_periods), float(verdict_factor))
     S = lin.segments
@@ -342,8 +353,8 @@ class FdFloquetSpectrum:
 def fd_leading_multipliers(params: RiserParams, omega_rad_s: float, amplitude_m: float,
                            segments: int = 400, *, n_multipliers: int = 6, tol: float = 1e-8,
                            krylov_size: int = 30, max_restarts: int = 100, dense: bool = False,
-                           seed: int = 0, cfl: float = 0.5,
-                           design_heave_m: float | None = None) -> FdFloquetSpectrum:
+                           seed: int = 0, cfl: float = 0.5, design_heave_m: float | None = None,
+                           parallel: bool = True) -> FdFloquetSpectrum:
     """Largest Floquet multipliers of the linearized (A2 = 0) FD system by an eigen-solve of the
     one-period map P (the monodromy of the scheme, ``_advance_period``) instead of power iteration.
 
@@ -361,7 +372,8 @@ def fd_leading_multipliers(params: RiserParams, omega_rad_s: float, amplitude_m:
 
     The scheme is conformally symplectic (Verlet kicks and drifts, exact uniform drag), so the
     multipliers come in pairs mu mu' = d^2, d = exp(-c T / 2), and |mu|max >= d.
-    ``cfl``, ``design_heave_m``: the simulator's step rule (``fd_max_multipliers``)."""
+    ``cfl``, ``design_heave_m``: the simulator's step rule (``fd_max_multipliers``); ``parallel``:
+    the columns of one product in numba threads (the dense solve) or in this thread."""
     if not (math.isfinite(omega_rad_s) and omega_rad_s > 0):
         raise ValueError(f"omega_rad_s must be finite and > 0, got {omega_rad_s!r}")
     if not (math.isfinite(amplitude_m) and amplitude_m >= 0):
@@ -380,7 +392,7 @@ def fd_leading_multipliers(params: RiserParams, omega_rad_s: float, amplitude_m:
 
     def apply(X):
         X = np.array(X, dtype=float, order="C").reshape(n, -1)
-        _period_map_columns(*lin.coefficients, a, om, X)
+        (_period_map_columns if parallel else _period_map_columns_serial)(*lin.coefficients, a, om, X)
         count[0] += X.shape[1]
         return X
 
