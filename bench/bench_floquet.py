@@ -155,8 +155,8 @@ def main(argv=None) -> int:
         print(f"  goal ({what} within {goal:.0f} s): {'MET' if quiet <= goal else 'MISSED'} "
               f"({quiet:.1f} s, {quiet / goal:.1f}x the goal)", flush=True)
     if not args.no_converged:
-        from riser_monitor.maps.stability_maps import converged_floquet_map
-        workers = args.workers or os.cpu_count() or 1
+        from riser_monitor.maps.stability_maps import converged_floquet_map, default_workers
+        workers = args.workers or default_workers()
         res, charts = {workers: [], 0: []}, {}
         for _ in range(args.repeat):       # interleaved: worker processes, this process, ...
             for w in res:

@@ -30,7 +30,7 @@ from riser_monitor.physics.linear.buckling import critical_set_down_m  # noqa: E
 
 
 def _chunk(job):
-    """Converged map of one Omega slice in a worker process (``stability_maps.fd_worker_pool``:
+    """Converged map of one Omega slice in a worker process (``stability_maps.in_fd_workers``:
     spawned, one thread); saved to ``part`` (reused if it exists)."""
     name, lo, hi, part = job
     if part.is_file():
@@ -83,8 +83,8 @@ def main(argv=None) -> int:
     specs = {s.name: s for s in sm.floquet_map_specs()}
     ap.add_argument("names", nargs="+", choices=sorted(specs))
     ap.add_argument("--out-dir", type=Path, default=Path("/tmp/converged_floquet_maps"))
-    ap.add_argument("--workers", type=int, default=1,
-                    help="worker processes")
+    ap.add_argument("--workers", type=int, default=sm.default_workers(),
+                    help="worker processes, one thread each (default: one per CPU)")
     ap.add_argument("--chunk-rows", type=int, default=4, help="FD rows (Omega values) per slice")
     args = ap.parse_args(argv)
     args.out_dir.mkdir(parents=True, exist_ok=True)
@@ -97,8 +97,9 @@ def main(argv=None) -> int:
         (args.out_dir / "parts").mkdir(exist_ok=True)
         jobs = [(name, cuts[k], cuts[k + 1], args.out_dir / "parts" / f"{name}_{cuts[k]}_{cuts[k + 1]}.nc")
                 for k in range(len(cuts) - 1)]
-        with sm.fd_worker_pool(args.workers) as pool:   # one thread each (7x faster than without)
-            grid = _merge(pool.map(_chunk, jobs, chunksize=1))
+        # one thread per worker (numba's and OpenBLAS's pools per worker made it 7x slower)
+        parts = sorted(sm.in_fd_workers(_chunk, jobs, args.workers), key=lambda g: g.omega_rad_s[0])
+        grid = _merge(parts)
         grid.metadata["figure"] = spec.figure
         grid.metadata["label"] = spec.label
         grid.metadata["static_critical_set_down_m"] = critical_set_down_m(spec.params, "eigen")

@@ -97,7 +97,8 @@ def test_maps_regenerates_a_small_map_with_progress(tmp_path):
 
 def test_maps_computes_the_fd_cells_in_the_worker_processes_asked_for(tmp_path):
     """Issue 12 (speed): ``--workers`` sets the processes of the converged maps' FD rows; the map
-    records how many ran (here 2 FD rows, Omega = 0.1 and 0.8 rad/s at a = 5 m > a_cr)."""
+    records the count (capped at the number of FD rows; here 2: Omega = 0.1 and 0.8 rad/s at
+    a = 5 m > a_cr)."""
     proc = run_analysis("maps", "--out-dir", str(tmp_path), "--only", "floquet_a1_13500",
                         "--n-omega", "4", "--n-amplitude", "3", "--modes", "4", "--workers", "2",
                         "--no-plots", "--json")

@@ -220,20 +220,30 @@ def test_converged_map_says_unstable_where_sixteen_modes_say_stable_above_a_cr()
 
 def test_the_converged_chart_does_not_depend_on_how_many_worker_processes_compute_it():
     """Issue 12 (speed): each FD row (its power iteration, then its cells' eigen-solves) is
-    computed whole by one spawned worker held to one thread, so 1 and 2 workers and this process
-    (workers = 0) give the same chart bit for bit, power-iteration and eigen-solved cells alike;
-    the workers' thread settings do not leak into this process's environment."""
+    computed whole by one spawned worker held to one thread, so 1 and 2 workers give the same
+    chart bit for bit, power-iteration and eigen-solved cells alike.  In this process
+    (workers = 0, its own BLAS threads under ARPACK) the verdicts and statuses are the same and
+    |mu| within rel. 1e-9.  Every worker, also one started for a later job, sees the one-thread
+    settings, and they do not leak into this process's environment."""
     import os
-    from riser_monitor.maps.stability_maps import _WORKER_THREAD_VARIABLES, converged_floquet_map
+    from riser_monitor.maps.stability_maps import (_WORKER_THREAD_VARIABLES, converged_floquet_map,
+                                                   in_fd_workers)
     before = {k: os.environ.get(k) for k in _WORKER_THREAD_VARIABLES}
+    seen = list(in_fd_workers(os.getenv, list(_WORKER_THREAD_VARIABLES) * 3, 2))
+    assert seen == ["1"] * (3 * len(_WORKER_THREAD_VARIABLES))
     om, am = [0.2, 0.36, 0.85, 1.6], [3.0, 3.3, 3.75, 4.45]
     charts = {w: converged_floquet_map(RiserParams(), om, am, progress=False, workers=w) for w in (0, 1, 2)}
-    status = charts[1].variables["fd_converged"][charts[1].variables["fd_cell"] == 1]
+    one = charts[1].variables
+    status = one["fd_converged"][one["fd_cell"] == 1]
     assert {1, 2, 3} <= set(status.tolist())        # both power-iteration stops and the eigen-solve
-    for w in (0, 2):
-        for name, values in charts[1].variables.items():
-            assert np.array_equal(charts[w].variables[name], values), (w, name)
-        assert charts[w].metadata["fd_eigen_cells"] == charts[1].metadata["fd_eigen_cells"] > 0
+    for name, values in one.items():
+        assert np.array_equal(charts[2].variables[name], values), name
+        if name != "max_multiplier":
+            assert np.array_equal(charts[0].variables[name], values), name
+    assert np.allclose(charts[0].variables["max_multiplier"], one["max_multiplier"], rtol=1e-9, atol=0)
+    for key in ("fd_eigen_cells", "fd_verdict_only_cells", "fd_unconverged_cells"):
+        assert charts[0].metadata[key] == charts[1].metadata[key] == charts[2].metadata[key], key
+    assert charts[1].metadata["fd_eigen_cells"] > 0 and charts[2].metadata["fd_workers"] == 2
     assert {k: os.environ.get(k) for k in _WORKER_THREAD_VARIABLES} == before
     with pytest.raises(ValueError, match="workers"):
         converged_floquet_map(RiserParams(), om, am, progress=False, workers=-1)
@@ -292,11 +302,21 @@ _COMPILED_APART = r"""
 import glob, os, sys
 import numba
 import numpy as np
-from riser_monitor.physics.linear import floquet
+from riser_monitor.physics.linear import fd_floquet, floquet
+from riser_monitor.physics.model.params import RiserParams
 
 w2, G, eps = np.array([1.0, 4.0]), np.eye(2), np.array([0.1, 0.2, 0.3])
+
+
+def fd_kernels(parallel):      # the power iteration and the period map (dense monodromy)
+    fd_floquet.fd_max_multipliers(RiserParams(), 0.5, [3.5], 12, max_periods=12, parallel=parallel)
+    fd_floquet.fd_leading_multipliers(RiserParams(), 0.5, 3.5, 6, dense=True, n_multipliers=2,
+                                      parallel=parallel)
+
+
 for kernel in ("fast", "reference"):
     floquet.hill_max_multipliers(w2, G, eps, 2.0, 12, parallel=False, kernel=kernel)
+fd_kernels(parallel=False)
 try:
     numba.threading_layer()
     sys.exit("the serial kernels started numba's thread pool")
@@ -304,6 +324,7 @@ except ValueError:
     pass                                   # not initialized: no parallel region ran
 for kernel in ("fast", "reference"):
     floquet.hill_max_multipliers(w2, G, eps, 2.0, 12, parallel=True, kernel=kernel)
+fd_kernels(parallel=True)
 print("layer", numba.threading_layer())
 index = sorted(os.path.basename(f) for f in glob.glob(os.path.join(os.environ["NUMBA_CACHE_DIR"], "**", "*.nbi"),
                                                      recursive=True))
@@ -315,8 +336,8 @@ def test_serial_and_parallel_kernels_are_compiled_apart(tmp_path):
     """numba's disk cache keys an entry by function and signature, not by ``parallel``: one Python
     function compiled both ways shared an entry, and the first compile served both (the map
     kernel then ran on one core; worker processes could get the threaded one).  Fresh cache,
-    serial first: the serial kernels must not start a thread pool, the parallel ones must, and
-    each has its own index file."""
+    serial first: the serial kernels (modal and FD) must not start a thread pool, the parallel
+    ones must, and each has its own index file."""
     import os
     import subprocess
     import sys
@@ -329,6 +350,9 @@ def test_serial_and_parallel_kernels_are_compiled_apart(tmp_path):
     assert out.returncode == 0, out.stdout + out.stderr
     assert "layer " in out.stdout
     index = out.stdout.split("index ", 1)[1].split()
-    for name in ("_half_period_multipliers", "_half_period_multipliers_serial",
-                 "_half_period_multipliers_reference", "_half_period_multipliers_reference_serial"):
-        assert sum(f.startswith(f"floquet.{name}-") for f in index) == 1, index
+    for name in ("floquet._half_period_multipliers", "floquet._half_period_multipliers_serial",
+                 "floquet._half_period_multipliers_reference",
+                 "floquet._half_period_multipliers_reference_serial",
+                 "fd_floquet._power_iteration_kernel", "fd_floquet._power_iteration_kernel_serial",
+                 "fd_floquet._period_map_columns", "fd_floquet._period_map_columns_serial"):
+        assert sum(f.startswith(f"{name}-") for f in index) == 1, index

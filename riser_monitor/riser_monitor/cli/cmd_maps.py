@@ -32,8 +32,8 @@ def add_parser(subparsers):
                    help="regenerate only this map (repeatable): floquet_a1_6750, floquet_a1_13500, "
                         "floquet_a1_27000, floquet_k_half, floquet_k_double, buckling_f_k")
     p.add_argument("--workers", type=positive_int, default=None,
-                   help="worker processes for the converged maps' FD cells (default: one per CPU; "
-                        "the maps do not depend on it)")
+                   help="worker processes for the converged maps' FD rows (default: one per CPU; "
+                        "the maps' numbers do not depend on it)")
     p.add_argument("--plots-only", action="store_true", help="only redraw the PNGs from existing maps")
     p.add_argument("--no-plots", action="store_true", help="do not draw PNGs")
     p.set_defaults(func=run, _parser=p)

@@ -29,8 +29,10 @@ import contextlib
 import functools
 import multiprocessing as mp
 import os
+import signal
 import sys
 import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -65,7 +67,7 @@ FD_STATUS_EIGEN = 3                   # fd_converged of a cell solved by fd_lead
 FD_EIGEN_BAND = 0.05                  # ... and where the power iteration's |ln mu| < this (5 %)
 
 __all__ = ["MapSpec", "floquet_map_specs", "converged_floquet_map", "eigen_solve_unconverged_cells",
-           "fd_worker_pool",
+           "in_fd_workers", "default_workers",
            "MAP_METHODS", "shipped_map_path", "load_floquet_map", "find_floquet_map_path",
            "load_buckling_map", "generate_maps", "MapMismatchError", "MAPS_DIR"]
 
@@ -157,7 +159,7 @@ def _stderr(msg: str) -> None:
 def converged_floquet_map(params: RiserParams, omega_grid, amplitude_grid,
                           n_modes: int | None = None, segments: int = FD_SEGMENTS,
                           progress: bool = True, label: str = "floquet map",
-                          modal: GridMap | None = None, workers: int = 1) -> GridMap:
+                          modal: GridMap | None = None, workers: int = 0) -> GridMap:
     """Floquet chart with a converged verdict in every cell (issue 12).
 
     Cells with a <= a_cr (no static buckling at maximum set-down, eq. 18) or Omega >
@@ -175,12 +177,13 @@ def converged_floquet_map(params: RiserParams, omega_grid, amplitude_grid,
     cells).  ``modal``: an already computed modal map of this riser on these axes with these N
     (e.g. the shipped one: the same numbers) instead of recomputing it.
 
-    ``workers``: the FD rows (one Omega each: its power iteration, then its cells' eigen-solves)
-    go to that many spawned worker processes with one thread each (``fd_worker_pool``), so the
-    numbers do not depend on how many there are, nor on the BLAS threads of this process (ARPACK's
-    last bits do); rows are independent, each is computed whole by one worker.  ``workers=0``: in
-    this process, with its numba and BLAS threads (for a caller that is such a worker itself,
-    e.g. ``bench/regenerate_converged_floquet.py``'s slices).
+    ``workers`` >= 1: the FD rows (one Omega each: its power iteration, then its cells'
+    eigen-solves) go to that many spawned worker processes with one thread each
+    (``in_fd_workers``; ``generate_maps`` and ``analysis maps`` use one per CPU), so the numbers
+    do not depend on how many there are, nor on the BLAS threads of this process (ARPACK's last
+    bits do); rows are independent, each is computed whole by one worker.  ``workers=0`` (the
+    default): in this process, with its numba threads over a row's amplitudes and its BLAS
+    threads; verdicts the same, |mu| possibly not in the last bits.
     """
     from ..physics.linear import floquet
 
@@ -207,20 +210,20 @@ def converged_floquet_map(params: RiserParams, omega_grid, amplitude_grid,
     fd_rows = np.flatnonzero(grid.omega_rad_s <= FD_OMEGA_MAX_RAD_S + 1e-9) if fd_cols.size else []
     jobs = [(int(i), params, float(grid.omega_rad_s[i]), am[fd_cols], int(segments), float(am.max()))
             for i in fd_rows]
-    n_eigen = n_dense = 0
+    n_eigen = n_dense = n_verdict_only = 0
     n_workers = min(int(workers), len(jobs))
     with contextlib.ExitStack() as stack:
         if n_workers:
-            rows = stack.enter_context(fd_worker_pool(n_workers)).imap_unordered(_fd_row_job, jobs,
-                                                                                  chunksize=1)
+            rows = stack.enter_context(contextlib.closing(in_fd_workers(_fd_row_job, jobs, n_workers)))
         else:
             rows = map(functools.partial(_fd_row_job, parallel=True), jobs)
-        for count, (i, mu, status, dense) in enumerate(rows, 1):
+        for count, (i, mu, status, dense, verdict_only) in enumerate(rows, 1):
             mm[i, fd_cols] = mu
             fd_cell[i, fd_cols] = 1
             fd_conv[i, fd_cols] = status
             n_eigen += int(np.sum(status == FD_STATUS_EIGEN))
             n_dense += dense
+            n_verdict_only += verdict_only
             if progress:
                 print(f"\r{label} (FD, a > {a_cr:.3f} m, {n_workers or 'no'} worker processes): "
                       f"{count}/{len(jobs)} frequencies, {n_eigen} eigen-solved cells, "
@@ -252,7 +255,7 @@ def converged_floquet_map(params: RiserParams, omega_grid, amplitude_grid,
         "fd_min_growth": 1e4,
         "fd_cells": int(fd_cell.sum()),
         "fd_unconverged_cells": int(np.sum((fd_cell == 1) & (fd_conv == 0))),
-        "fd_verdict_only_cells": int(np.sum((fd_cell == 1) & (fd_conv == 2))),
+        "fd_verdict_only_cells": n_verdict_only,       # status 2 before the eigen-solve
         **_EIGEN_METADATA,
         "fd_eigen_cells": n_eigen,
         "fd_eigen_dense_cells": n_dense,
@@ -278,25 +281,45 @@ _EIGEN_METADATA = {
     "fd_eigen_krylov": FD_EIGEN_KRYLOV,
 }
 
-#: Thread pools a worker of ``fd_worker_pool`` holds to one thread (numba's, OpenMP's, BLAS's).
+#: Thread pools a worker of ``in_fd_workers`` holds to one thread (numba's, OpenMP's, BLAS's).
 _WORKER_THREAD_VARIABLES = ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS",
                             "MKL_NUM_THREADS")
 
 
-@contextlib.contextmanager
-def fd_worker_pool(workers: int):
-    """A pool of ``workers`` spawned processes, each held to one thread for the FD cells.
+def default_workers() -> int:
+    """Worker processes for the FD rows by default: one per CPU this process may run on (its
+    affinity mask, so a CPU-limited container counts its own CPUs, not the host's)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:                      # no affinity on this platform
+        return os.cpu_count() or 1
+
+
+def in_fd_workers(fn, jobs, workers: int):
+    """``fn(job)`` for every job, yielded as they finish, computed by ``workers`` spawned
+    processes each held to one thread (``fn`` and the jobs must pickle; the caller's script needs
+    the ``if __name__ == "__main__"`` guard that spawning requires, else the pool breaks).
 
     Spawned, not forked: numba's thread pool is not fork-safe once a parallel kernel has run here
     (the modal chart).  One thread each: a worker with numba's and OpenBLAS's default pools of
     one thread per core, times the workers, oversubscribes the cores (measured: 267 s against
-    37 s for the FD cells of the A1 = 13.5e3 chart with 2 workers on 2 cores), and the BLAS
+    40 s for the FD cells of the A1 = 13.5e3 chart with 2 workers on 2 cores), and the BLAS
     thread count changes ARPACK's last bits.  The variables are set in this process's
-    environment only while the workers start (they inherit it)."""
+    environment only while the jobs are submitted (the workers start then and inherit it; a
+    ``ProcessPoolExecutor`` starts no replacement later: a worker that dies raises
+    ``BrokenProcessPool`` here instead of leaving its job waiting).  The workers ignore SIGINT:
+    Ctrl-C stops this process, which cancels the jobs not started and waits for the running ones."""
+    jobs = list(jobs)
     saved = {k: os.environ.get(k) for k in _WORKER_THREAD_VARIABLES}
     os.environ.update({k: "1" for k in _WORKER_THREAD_VARIABLES})
     try:
-        pool = mp.get_context("spawn").Pool(int(workers))
+        pool = ProcessPoolExecutor(max_workers=int(workers), mp_context=mp.get_context("spawn"),
+                                   initializer=signal.signal, initargs=(signal.SIGINT, signal.SIG_IGN))
+        try:
+            futures = [pool.submit(fn, job) for job in jobs]
+        except BaseException:
+            pool.shutdown(wait=True, cancel_futures=True)
+            raise
     finally:
         for k, v in saved.items():
             if v is None:
@@ -304,19 +327,17 @@ def fd_worker_pool(workers: int):
             else:
                 os.environ[k] = v
     try:
-        yield pool
-        pool.close()
+        for done in as_completed(futures):
+            yield done.result()
     finally:
-        pool.terminate()
-        pool.join()
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _fd_row_job(job, parallel: bool = False):
     """One FD row of ``converged_floquet_map`` (a worker's: serial kernels): (i, |mu|, status,
-    dense solves)."""
+    dense solves, verdict-only cells of the power iteration)."""
     i, params, omega, amps, segments, design_heave_m = job
-    mu, status, dense = _fd_row(params, omega, amps, segments, design_heave_m, parallel=parallel)
-    return i, mu, status, dense
+    return (i, *_fd_row(params, omega, amps, segments, design_heave_m, parallel=parallel))
 
 
 def _fd_row(params: RiserParams, omega_rad_s: float, amplitudes_m, segments: int,
@@ -324,7 +345,8 @@ def _fd_row(params: RiserParams, omega_rad_s: float, amplitudes_m, segments: int
     """The converged chart's FD cells of one Omega: the power iteration (``fd_max_multipliers``
     with the map's settings), then the eigen-solve (``_eigen_solve_cell``) of the cells it left
     unconverged or within ``FD_EIGEN_BAND`` of |mu| = 1.  Returns (|mu| (na,), status (na,) int32,
-    number of dense solves)."""
+    number of dense solves, number of cells the power iteration stopped at the verdict (status 2,
+    counted before the eigen-solve: metadata ``fd_verdict_only_cells``))."""
     from ..physics.linear.fd_floquet import fd_max_multipliers
 
     row = fd_max_multipliers(params, omega_rad_s, amplitudes_m, segments, block=FD_BLOCK,
@@ -333,6 +355,7 @@ def _fd_row(params: RiserParams, omega_rad_s: float, amplitudes_m, segments: int
                              design_heave_m=design_heave_m, parallel=parallel)
     mu = np.array(row.max_multiplier, dtype=float)
     status = row.status.astype(np.int32)
+    verdict_only = int(np.sum(status == 2))
     dense = 0
     for j in np.flatnonzero(_needs_eigen_solve(mu, status)):
         spec = _eigen_solve_cell(params, omega_rad_s, float(row.amplitude_m[j]), segments, FD_CFL,
@@ -340,7 +363,7 @@ def _fd_row(params: RiserParams, omega_rad_s: float, amplitudes_m, segments: int
         mu[j] = spec.max_multiplier
         status[j] = FD_STATUS_EIGEN
         dense += spec.method == "dense"
-    return mu, status, dense
+    return mu, status, dense, verdict_only
 
 
 def _needs_eigen_solve(mu, status):
@@ -414,8 +437,9 @@ def generate_maps(out_dir: Path | None = None, n_modes: int | None = None,
     """(Re)compute the shipped maps; returns {name: path}.  Progress lines on stderr.
 
     ``method``: "converged" (default, ``converged_floquet_map``) or "modal" (the Galerkin chart
-    alone, e.g. N = 10 to reproduce the paper's figures).  ``workers``: processes for the FD cells
-    of the converged maps (default: one per CPU; the numbers do not depend on it)."""
+    alone, e.g. N = 10 to reproduce the paper's figures).  ``workers``: processes for the FD rows
+    of the converged maps (``converged_floquet_map``; default ``default_workers()``, one per CPU;
+    the maps' numbers are the same for any count >= 1)."""
     from ..physics.linear import floquet
 
     if method not in MAP_METHODS:
@@ -433,7 +457,8 @@ def generate_maps(out_dir: Path | None = None, n_modes: int | None = None,
         t0 = time.perf_counter()
         if method == "converged":
             grid = converged_floquet_map(spec.params, om, am, n_modes, progress=progress,
-                                         label=spec.name, workers=workers or os.cpu_count() or 1)
+                                         label=spec.name,
+                                         workers=default_workers() if workers is None else workers)
         else:
             grid = floquet.stability_map(spec.params, om, am, n_modes, progress=progress,
                                          label=spec.name)
