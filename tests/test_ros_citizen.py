@@ -328,7 +328,6 @@ def test_the_executables_and_the_monitor_start_active(ros, maps):
     assert all(Lifecycle(ros, probe, n.get_name()).state() == "active" for n in managed)
 
 
-
 @contextlib.contextmanager
 def garbage_collection_held_off():
     """No cyclic garbage collection inside (what frees a node nobody destroyed, at a random time)."""

@@ -214,9 +214,9 @@ def converged_floquet_map(params: RiserParams, omega_grid, amplitude_grid,
     n_workers = min(int(workers), len(jobs))
     with contextlib.ExitStack() as stack:
         if n_workers:
-            rows = stack.enter_context(contextlib.closing(in_fd_workers(_fd_row_job, jobs, n_workers)))
+            rows = stack.enter_context(contextlib.closing(in_fd_workers(_fd_row, jobs, n_workers)))
         else:
-            rows = map(functools.partial(_fd_row_job, parallel=True), jobs)
+            rows = map(functools.partial(_fd_row, parallel=True), jobs)
         for count, (i, mu, status, dense, verdict_only) in enumerate(rows, 1):
             mm[i, fd_cols] = mu
             fd_cell[i, fd_cols] = 1
@@ -333,22 +333,17 @@ def in_fd_workers(fn, jobs, workers: int):
         pool.shutdown(wait=True, cancel_futures=True)
 
 
-def _fd_row_job(job, parallel: bool = False):
-    """One FD row of ``converged_floquet_map`` (a worker's: serial kernels): (i, |mu|, status,
-    dense solves, verdict-only cells of the power iteration)."""
-    i, params, omega, amps, segments, design_heave_m = job
-    return (i, *_fd_row(params, omega, amps, segments, design_heave_m, parallel=parallel))
-
-
-def _fd_row(params: RiserParams, omega_rad_s: float, amplitudes_m, segments: int,
-           design_heave_m: float, parallel: bool = True):
-    """The converged chart's FD cells of one Omega: the power iteration (``fd_max_multipliers``
-    with the map's settings), then the eigen-solve (``_eigen_solve_cell``) of the cells it left
-    unconverged or within ``FD_EIGEN_BAND`` of |mu| = 1.  Returns (|mu| (na,), status (na,) int32,
-    number of dense solves, number of cells the power iteration stopped at the verdict (status 2,
-    counted before the eigen-solve: metadata ``fd_verdict_only_cells``))."""
+def _fd_row(job, parallel: bool = False):
+    """The converged chart's FD cells of one Omega (a worker's job: serial kernels; ``parallel``:
+    numba threads over the amplitudes): the power iteration (``fd_max_multipliers`` with the
+    map's settings), then the eigen-solve (``_eigen_solve_cell``) of the cells it left
+    unconverged or within ``FD_EIGEN_BAND`` of |mu| = 1.  ``job``: (row index i, params, Omega,
+    amplitudes, S, design heave).  Returns (i, |mu| (na,), status (na,) int32, number of dense
+    solves, number of cells the power iteration stopped at the verdict (status 2, counted before
+    the eigen-solve: metadata ``fd_verdict_only_cells``))."""
     from ..physics.linear.fd_floquet import fd_max_multipliers
 
+    i, params, omega_rad_s, amplitudes_m, segments, design_heave_m = job
     row = fd_max_multipliers(params, omega_rad_s, amplitudes_m, segments, block=FD_BLOCK,
                              rtol=FD_RTOL, max_periods=FD_MAX_PERIODS,
                              verdict_factor=FD_VERDICT_FACTOR, cfl=FD_CFL,
@@ -363,7 +358,7 @@ def _fd_row(params: RiserParams, omega_rad_s: float, amplitudes_m, segments: int
         mu[j] = spec.max_multiplier
         status[j] = FD_STATUS_EIGEN
         dense += spec.method == "dense"
-    return mu, status, dense, verdict_only
+    return i, mu, status, dense, verdict_only
 
 
 def _needs_eigen_solve(mu, status):

@@ -45,6 +45,7 @@ DIAGNOSTICS_TOPIC = "/diagnostics"
 
 INPUT_TYPES = ("pointstamped", "float64")
 
+
 def destroy_node_entities(node) -> None:
     """Destroy what rclpy made for ``node`` (its rcl node, topics, services, timers; for a
     lifecycle node also the state machine that owns <node>/change_state, get_state, ...), even

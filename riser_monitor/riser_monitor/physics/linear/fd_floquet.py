@@ -390,9 +390,11 @@ def fd_leading_multipliers(params: RiserParams, omega_rad_s: float, amplitude_m:
     n = 2 * (S - 1)
     count = [0]
 
+    period_map = _period_map_columns if parallel else _period_map_columns_serial
+
     def apply(X):
         X = np.array(X, dtype=float, order="C").reshape(n, -1)
-        (_period_map_columns if parallel else _period_map_columns_serial)(*lin.coefficients, a, om, X)
+        period_map(*lin.coefficients, a, om, X)
         count[0] += X.shape[1]
         return X
 
