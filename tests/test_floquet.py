@@ -9,6 +9,7 @@ from scipy import optimize, special
 from riser_monitor.physics.linear import floquet
 from riser_monitor.physics.linear.modes import compute_modes
 from riser_monitor.physics.model.params import RiserParams
+from riser_monitor.physics.nonlinear.scheme_names import DEFAULT_SCHEME
 
 P = RiserParams()
 
@@ -170,18 +171,24 @@ def test_depth_varying_tension_model_goes_through_the_seam():
 
 
 def test_linearized_fd_floquet_agrees_with_the_modal_one_where_the_modes_suffice():
-    """Floquet of the linearized finite-difference system (no truncation, S = 400) against the
-    Galerkin system (N = 16): the Fig. 6 resonance and a stable point, within 0.5 %."""
-    from riser_monitor.physics.linear.fd_floquet import fd_max_multiplier
+    """Floquet of the linearized finite-difference system (no truncation, S = 400, the live
+    simulator's fourth-order operator) against the Galerkin system (N = 16), within 0.5 %: the
+    Fig. 6 resonance by power iteration (one dominant real multiplier), and a stable point
+    (1.0 rad/s, 1.0 m) by the eigen-solve: there every multiplier is elliptic, of modulus exactly
+    d = exp(-c T / 2), so no power iteration settles (three block estimates do not agree within
+    400 periods) and ARPACK hands over to the dense monodromy; |mu|max = d to 1e-9."""
+    from riser_monitor.physics.linear.fd_floquet import fd_leading_multipliers, fd_max_multiplier
     p = RiserParams()
-    for om, a in ((1.6, 3.0), (1.0, 1.0)):
-        fd = fd_max_multiplier(p, om, a, 400)
-        modal = floquet.max_multiplier(p, om, a).max_multiplier
-        assert fd.converged and fd.max_multiplier == pytest.approx(modal, rel=5e-3)
+    fd = fd_max_multiplier(p, 1.6, 3.0, 400)
+    assert fd.converged and fd.max_multiplier == pytest.approx(
+        floquet.max_multiplier(p, 1.6, 3.0).max_multiplier, rel=5e-3)
+    stable = fd_leading_multipliers(p, 1.0, 1.0, 400)
+    assert stable.max_multiplier == pytest.approx(stable.damping_modulus, rel=1e-9)
+    assert stable.max_multiplier == pytest.approx(floquet.max_multiplier(p, 1.0, 1.0).max_multiplier, rel=5e-3)
 
 
 def test_linearized_fd_floquet_sees_the_local_buckling_instability_that_16_modes_miss():
-    """a = 4 m > a_cr, Omega = 0.2 rad/s: the FD system is unstable (|mu| ~ 1.18), N = 16 says
+    """a = 4 m > a_cr, Omega = 0.2 rad/s: the FD system is unstable (|mu| ~ 1.15), N = 16 says
     stable (0.58): the default modal map is a lower bound on instability there (issue 12)."""
     from riser_monitor.physics.linear.fd_floquet import fd_max_multiplier
     p = RiserParams()
@@ -190,32 +197,64 @@ def test_linearized_fd_floquet_sees_the_local_buckling_instability_that_16_modes
     assert floquet.max_multiplier(p, 0.2, 4.0).max_multiplier < 1.0
 
 
-def test_compiled_fd_power_iteration_is_the_simulator_power_iteration():
+@pytest.mark.parametrize("scheme", ["verlet4", "verlet"])
+def test_compiled_fd_power_iteration_is_the_simulator_power_iteration(scheme):
     """``fd_max_multipliers`` (compiled linear kernel, many amplitudes at once) runs the same
     steps from the same start as ``fd_max_multiplier`` (through RiserSimulator): same |mu|,
-    same number of periods (S = 100 to keep it cheap; rel. 1e-9)."""
+    same number of periods, same stop (S = 100 to keep it cheap; rel. 1e-9), for the default
+    fourth-order operator and the paper's second-order one: at 4.0 m three block estimates agree
+    (status 1); at 1.0 m every multiplier is elliptic (|mu| = d), so neither settles in 400 periods."""
     from riser_monitor.physics.linear.fd_floquet import fd_max_multiplier, fd_max_multipliers
     p = RiserParams()
     amps = [1.0, 4.0]
-    row = fd_max_multipliers(p, 0.4, amps, 100)
+    row = fd_max_multipliers(p, 0.4, amps, 100, scheme=scheme)
+    assert row.status.tolist() == [0, 1]
     for j, a in enumerate(amps):
-        one = fd_max_multiplier(p, 0.4, a, 100)
+        one = fd_max_multiplier(p, 0.4, a, 100, scheme=scheme)
         assert row.max_multiplier[j] == pytest.approx(one.max_multiplier, rel=1e-9)
-        assert row.periods[j] == one.periods and row.status[j] == 1 and one.converged
+        assert row.periods[j] == one.periods and bool(row.status[j]) == one.converged
+
+
+def test_linear_fourth_order_period_is_the_simulators_force_bit_for_bit():
+    """The FD cells' fourth-order period map (``_advance_period4``, w kept odd-padded, tension
+    formed in the flux loop) does the operations of the simulator's ``fourth_order._force4``
+    with the linear Verlet steps on every value in the same order: the same state bit for bit
+    after one period (S = 24, Omega = 0.9 rad/s, a = 4.2 m)."""
+    from riser_monitor.physics.linear import fd_floquet
+    from riser_monitor.physics.nonlinear.fourth_order import _force4
+    lin = fd_floquet._LinearScheme.build(RiserParams(), 0.9, 4.2, 24, 0.9, 5.0, 3, "test", "verlet4")
+    order, b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit = lin.coefficients
+    assert order == 4
+    S = lin.segments
+    w, v = lin.w0.copy(), lin.v0.copy()
+    fd_floquet._advance_period(*lin.coefficients, 4.2, w, v, np.zeros(S + 1), np.empty(S))
+    rw, rv, acc = lin.w0.copy(), lin.v0.copy(), np.zeros(S + 1)
+    work = (np.empty(S + 5), np.empty(S + 1), np.empty(S + 5), np.empty(S), np.empty(S + 2))
+    _force4(rw, t0h + ssd * (4.2 * h_unit[0]), b4, tc, *work, acc)
+    for i in range(h_unit.size - 1):
+        de = damp_half if i == 0 else damp_full
+        rv[1:S] = rv[1:S] * de + 0.5 * dt * acc[1:S]
+        rw[1:S] += dt * rv[1:S]
+        _force4(rw, t0h + ssd * (4.2 * h_unit[i + 1]), b4, tc, *work, acc)
+        rv[1:S] += 0.5 * dt * acc[1:S]
+    rv[1:S] *= damp_half
+    assert np.array_equal(w, rw) and np.array_equal(v, rv)
+    assert np.max(np.abs(w)) > 0.01                                  # a real state, not zeros
 
 
 def test_converged_map_says_unstable_where_sixteen_modes_say_stable_above_a_cr():
     """Issue 12's cell (0.2 rad/s, 4.5 m, A1 = 13.5e3): N = 16 gives |mu| = 0.987 (stable),
-    the linearized FD system 2.82 (unstable); the default (converged) chart uses FD there and
-    the modal value below a_cr (Fig. 6 point, 1.297)."""
+    the linearized FD system 3.48 (unstable; fourth order, S = 400); the default (converged)
+    chart uses FD there and the modal value below a_cr (Fig. 6 point, 1.297)."""
     from riser_monitor.maps.stability_maps import converged_floquet_map
     g = converged_floquet_map(RiserParams(), [0.2, 1.6], [3.0, 4.5], progress=False)
     v = g.variables
     assert v["fd_cell"].tolist() == [[0, 1], [0, 0]]          # a > a_cr and Omega <= 1 only
     assert v["max_multiplier_modal"][0, 1] < 1.0 and v["unstable"][0, 1] == 1
-    assert v["max_multiplier"][0, 1] > 2.0            # 2.82 to rtol 1e-3; the map stops at the verdict
+    assert v["max_multiplier"][0, 1] > 2.0            # 3.48 to rtol 1e-3; the map stops at the verdict
     assert v["max_multiplier"][1, 0] == pytest.approx(1.297, rel=2e-3) and v["unstable"][1, 0] == 1
     assert g.metadata["map_method"] == "converged" and g.metadata["fd_segments"] == 400
+    assert g.metadata["fd_scheme"] == DEFAULT_SCHEME == "verlet4"     # the live simulator's operator
 
 
 def test_the_converged_chart_does_not_depend_on_how_many_worker_processes_compute_it():
@@ -231,7 +270,7 @@ def test_the_converged_chart_does_not_depend_on_how_many_worker_processes_comput
     before = {k: os.environ.get(k) for k in _WORKER_THREAD_VARIABLES}
     seen = list(in_fd_workers(os.getenv, list(_WORKER_THREAD_VARIABLES) * 3, 2))
     assert seen == ["1"] * (3 * len(_WORKER_THREAD_VARIABLES))
-    om, am = [0.2, 0.36, 0.85, 1.6], [3.0, 3.3, 3.75, 4.45]
+    om, am = [0.2, 0.36, 0.85, 1.6], [3.0, 3.4, 3.75, 4.45]
     charts = {w: converged_floquet_map(RiserParams(), om, am, progress=False, workers=w) for w in (0, 1, 2)}
     one = charts[1].variables
     status = one["fd_converged"][one["fd_cell"] == 1]
@@ -255,10 +294,15 @@ def test_eigen_solve_of_the_period_map_settles_where_power_iteration_does_not():
     not settled after 120 periods; ARPACK on the one-period map gives |mu|max equal to the
     eigenvalues of the dense monodromy (rel. 1e-9), and where the power iteration does converge
     ((0.6, 4.25): 1.504) it agrees within its rtol.  The scheme is conformally symplectic:
-    sum ln|mu_i| = 2 (S - 1) ln d, d = exp(-c T / 2) (rel. 1e-9)."""
+    sum ln|mu_i| = 2 (S - 1) ln d, d = exp(-c T / 2) (rel. 1e-9), with either operator (both
+    symmetric).  The cells' numbers are the paper's second-order operator's."""
     from riser_monitor.physics.linear.fd_floquet import fd_leading_multipliers, fd_max_multipliers
     p = RiserParams()
-    kw = dict(cfl=0.9, design_heave_m=5.0)
+    four = fd_leading_multipliers(p, 0.2, 3.75, 40, dense=True, n_multipliers=78, cfl=0.9,
+                                  design_heave_m=5.0, scheme="verlet4")
+    assert np.sum(np.log(np.abs(four.multipliers))) == pytest.approx(
+        78 * math.log(four.damping_modulus), rel=1e-9)
+    kw = dict(cfl=0.9, design_heave_m=5.0, scheme="verlet")
     slow = fd_max_multipliers(p, 0.2, [3.75], 40, max_periods=120, **kw)
     assert slow.status[0] == 0 and slow.periods[0] == 120
     arnoldi = fd_leading_multipliers(p, 0.2, 3.75, 40, **kw)

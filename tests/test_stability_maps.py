@@ -122,15 +122,36 @@ def test_default_map_is_converged_in_the_local_buckling_region():
                              int(md["fd_segments"]), block=int(md["fd_block_periods"]),
                              rtol=float(md["fd_rtol"]), max_periods=int(md["fd_max_periods"]),
                              verdict_factor=float(md["fd_verdict_factor"]), cfl=float(md["fd_cfl"]),
-                             design_heave_m=float(grid.amplitude_m.max()))
+                             design_heave_m=float(grid.amplitude_m.max()), scheme=md["fd_scheme"])
     assert v["max_multiplier"][i, j] == pytest.approx(row.max_multiplier[0], rel=1e-9)
     solved = np.argwhere(v["fd_converged"] == sm.FD_STATUS_EIGEN)
     i, j = solved[np.argmax(solved[:, 0])]          # the highest Omega: fewest steps per period
     spec = fd_leading_multipliers(grid.params, float(grid.omega_rad_s[i]), float(grid.amplitude_m[j]),
                                   int(md["fd_segments"]), n_multipliers=int(md["fd_eigen_multipliers"]),
                                   tol=float(md["fd_eigen_tol"]), krylov_size=int(md["fd_eigen_krylov"]),
-                                  cfl=float(md["fd_cfl"]), design_heave_m=float(grid.amplitude_m.max()))
+                                  cfl=float(md["fd_cfl"]), design_heave_m=float(grid.amplitude_m.max()),
+                                  scheme=md["fd_scheme"])
     assert v["max_multiplier"][i, j] == pytest.approx(spec.max_multiplier, rel=1e-7)
+
+
+def test_fd_cells_take_the_verdict_of_the_refined_grid_where_the_second_order_operator_missed_it():
+    """Issue 12: the FD cells run the live simulator's fourth-order operator at S = 400.  At two
+    tongue-edge cells of the default chart the paper's second-order operator at S = 400 (the
+    charts' FD operator before) has the verdict wrong against the fourth-order S = 800 system,
+    in both directions: (0.21 rad/s, 4.15 m) 0.71 against 1.33, (0.35, 4.40) 1.10 against 0.90
+    (docs/physics-stability.md section 5: 31 of the 32 cells that changed take the S = 800
+    verdict).  The shipped chart has the S = 800 verdict in both."""
+    from riser_monitor.physics.linear.fd_floquet import fd_leading_multipliers
+    grid = load_floquet_map(RiserParams())
+    kw = dict(cfl=float(grid.metadata["fd_cfl"]), design_heave_m=float(grid.amplitude_m.max()))
+    for om, a in ((0.21, 4.15), (0.35, 4.40)):
+        i, j = int(np.argmin(abs(grid.omega_rad_s - om))), int(np.argmin(abs(grid.amplitude_m - a)))
+        fine = fd_leading_multipliers(grid.params, om, a, 800, scheme="verlet4", **kw)
+        second = fd_leading_multipliers(grid.params, om, a, 400, scheme="verlet", **kw)
+        assert abs(np.log(fine.max_multiplier)) > 0.09 and fine.method == "arnoldi"
+        assert second.stable != fine.stable                      # the old operator's verdict is wrong
+        assert bool(grid.variables["unstable"][i, j]) == (not fine.stable), (om, a)
+        assert grid.variables["max_multiplier"][i, j] == pytest.approx(fine.max_multiplier, rel=0.05)
 
 
 @pytest.mark.parametrize("spec", SPECS, ids=[s.name for s in SPECS])
@@ -143,6 +164,7 @@ def test_every_shipped_chart_of_figs_2_and_3_is_the_converged_chart(spec):
     md, v = grid.metadata, grid.variables
     assert md["map_method"] == "converged", spec.name
     assert md["fd_unconverged_cells"] == 0 and md["fd_segments"] == 400
+    assert md["fd_scheme"] == sm.FD_FLOQUET_SCHEME
     fd = v["fd_cell"] == 1
     assert int(fd.sum()) == md["fd_cells"]
     assert np.all(grid.amplitude_m[np.nonzero(fd)[1]] > md["fd_critical_set_down_m"])

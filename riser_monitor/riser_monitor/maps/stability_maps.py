@@ -39,6 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from ..physics.linear.buckling import BucklingMap, critical_set_down_m, static_buckling_map
+from ..physics.linear.fd_floquet import FD_FLOQUET_SCHEME
 from .store import GridMap, MapMismatchError, load_for_riser
 from .catalogue import find_maps, shipped_listing
 from ..physics.model.params import RiserParams
@@ -54,11 +55,14 @@ BUCKLING_F_GRID = np.round(np.linspace(1.1, 2.0, 19), 6)
 BUCKLING_K_FACTORS = np.round(np.linspace(0.25, 3.0, 23), 6)   # k / (L W_a / a_c)
 MAP_METHODS = ("converged", "modal")
 FD_SEGMENTS = 400                     # S of the linearized FD Floquet cells (the simulator's default)
-FD_RTOL = 1e-3                        # power iteration: successive block estimates within this
+FD_RTOL = 1e-3                        # power iteration: three successive block estimates within this
 FD_BLOCK = 6                          # periods per block estimate
 FD_MAX_PERIODS = 120
 FD_OMEGA_MAX_RAD_S = 1.0              # FD cells: a > a_cr and Omega <= this (see converged_floquet_map)
-FD_CFL = 0.9                          # Verlet step: 0.9 of the limit at the chart's largest heave
+FD_CFL = 0.3                          # Verlet step: 0.3 of the limit at the chart's largest heave (the
+                                      # verdicts at tongue edges move with the step: section 5 of
+                                      # docs/physics-stability.md; 0.9, the charts' until issue 12's last
+                                      # pass, was 0.3 off in ln mu at (0.19 rad/s, 4.8 m, A1 = 27e3))
 FD_VERDICT_FACTOR = 10.0              # stop once |ln mu| > 10 x the last two block changes
 FD_EIGEN_MULTIPLIERS = 6              # cells the power iteration leaves unconverged: ARPACK, 6 largest
 FD_EIGEN_TOL = 1e-8                   # ARPACK relative residual
@@ -159,7 +163,8 @@ def _stderr(msg: str) -> None:
 def converged_floquet_map(params: RiserParams, omega_grid, amplitude_grid,
                           n_modes: int | None = None, segments: int = FD_SEGMENTS,
                           progress: bool = True, label: str = "floquet map",
-                          modal: GridMap | None = None, workers: int = 0) -> GridMap:
+                          modal: GridMap | None = None, workers: int = 0,
+                          scheme: str = FD_FLOQUET_SCHEME) -> GridMap:
     """Floquet chart with a converged verdict in every cell (issue 12).
 
     Cells with a <= a_cr (no static buckling at maximum set-down, eq. 18) or Omega >
@@ -183,7 +188,9 @@ def converged_floquet_map(params: RiserParams, omega_grid, amplitude_grid,
     do not depend on how many there are, nor on the BLAS threads of this process (ARPACK's last
     bits do); rows are independent, each is computed whole by one worker.  ``workers=0`` (the
     default): in this process, with its numba threads over a row's amplitudes and its BLAS
-    threads; verdicts the same, |mu| possibly not in the last bits.
+    threads; verdicts the same, |mu| possibly not in the last bits.  ``scheme``, ``segments``:
+    the FD operator and grid (default the live simulator's: fourth-order operator, S = 400;
+    ``"verlet"``, the paper's second order, the reference; metadata ``fd_scheme``, ``fd_segments``).
     """
     from ..physics.linear import floquet
 
@@ -208,8 +215,8 @@ def converged_floquet_map(params: RiserParams, omega_grid, amplitude_grid,
     fd_conv = np.ones(modal.shape, dtype=np.int32)
     t0 = time.perf_counter()
     fd_rows = np.flatnonzero(grid.omega_rad_s <= FD_OMEGA_MAX_RAD_S + 1e-9) if fd_cols.size else []
-    jobs = [(int(i), params, float(grid.omega_rad_s[i]), am[fd_cols], int(segments), float(am.max()))
-            for i in fd_rows]
+    jobs = [(int(i), params, float(grid.omega_rad_s[i]), am[fd_cols], int(segments), float(am.max()),
+             str(scheme)) for i in fd_rows]
     n_eigen = n_dense = n_verdict_only = 0
     n_workers = min(int(workers), len(jobs))
     with contextlib.ExitStack() as stack:
@@ -235,7 +242,7 @@ def converged_floquet_map(params: RiserParams, omega_grid, amplitude_grid,
         "omega_1_rad_s", "omega_N_rad_s", "heave_convention", "compute_seconds")}
     meta.update({
         "method": "converged: modal (half-period RK8, N modes) where a <= a_cr or Omega > "
-                  "fd_omega_max_rad_s; linearized FD (Verlet, S segments, power iteration, "
+                  "fd_omega_max_rad_s; linearized FD (scheme fd_scheme, S segments, power iteration, "
                   "ARPACK eigen-solve of the one-period map where it does not settle) where "
                   "a > a_cr and Omega <= fd_omega_max_rad_s",
         "map_method": "converged",
@@ -245,10 +252,12 @@ def converged_floquet_map(params: RiserParams, omega_grid, amplitude_grid,
         "fd_omega_max_rad_s": FD_OMEGA_MAX_RAD_S,
         "fd_critical_set_down_m": float(a_cr),
         "fd_segments": int(segments),
-        "fd_scheme": "verlet (fdm), A2 = 0, step of RiserSimulator.plan_steps with cfl = fd_cfl "
-                      "at the largest heave of the chart",
+        "fd_scheme": str(scheme),
+        "fd_step": "the simulator scheme fd_scheme with A2 = 0, step of RiserSimulator.plan_steps "
+                   "with cfl = fd_cfl at the largest heave of the chart",
         "fd_cfl": FD_CFL,
         "fd_rtol": FD_RTOL,
+        "fd_rtol_estimates": 3,                        # successive block estimates within fd_rtol
         "fd_block_periods": FD_BLOCK,
         "fd_max_periods": FD_MAX_PERIODS,
         "fd_verdict_factor": FD_VERDICT_FACTOR,
@@ -272,7 +281,7 @@ def converged_floquet_map(params: RiserParams, omega_grid, amplitude_grid,
 
 _EIGEN_METADATA = {
     "fd_eigen_method": "ARPACK eigs (implicitly restarted Arnoldi, which=LM) on the one-period "
-                       "map of the linear Verlet scheme, dense monodromy eigenvalues if it "
+                       "map of the linear Verlet scheme (fd_scheme), dense monodromy eigenvalues if it "
                        "does not converge; cells where the power iteration did not settle "
                        "or |ln mu| < fd_eigen_band",
     "fd_eigen_band": FD_EIGEN_BAND,
@@ -338,27 +347,34 @@ def _fd_row(job, parallel: bool = False):
     numba threads over the amplitudes): the power iteration (``fd_max_multipliers`` with the
     map's settings), then the eigen-solve (``_eigen_solve_cell``) of the cells it left
     unconverged or within ``FD_EIGEN_BAND`` of |mu| = 1.  ``job``: (row index i, params, Omega,
-    amplitudes, S, design heave).  Returns (i, |mu| (na,), status (na,) int32, number of dense
+    amplitudes, S, design heave, scheme).  Returns (i, |mu| (na,), status (na,) int32, number of dense
     solves, number of cells the power iteration stopped at the verdict (status 2, counted before
     the eigen-solve: metadata ``fd_verdict_only_cells``))."""
     from ..physics.linear.fd_floquet import fd_max_multipliers
 
-    i, params, omega_rad_s, amplitudes_m, segments, design_heave_m = job
+    i, params, omega_rad_s, amplitudes_m, segments, design_heave_m, scheme = job
     row = fd_max_multipliers(params, omega_rad_s, amplitudes_m, segments, block=FD_BLOCK,
                              rtol=FD_RTOL, max_periods=FD_MAX_PERIODS,
                              verdict_factor=FD_VERDICT_FACTOR, cfl=FD_CFL,
-                             design_heave_m=design_heave_m, parallel=parallel)
+                             design_heave_m=design_heave_m, parallel=parallel, scheme=scheme)
     mu = np.array(row.max_multiplier, dtype=float)
     status = row.status.astype(np.int32)
     verdict_only = int(np.sum(status == 2))
     dense = 0
     for j in np.flatnonzero(_needs_eigen_solve(mu, status)):
         spec = _eigen_solve_cell(params, omega_rad_s, float(row.amplitude_m[j]), segments, FD_CFL,
-                                 design_heave_m, parallel)
+                                 design_heave_m, scheme, parallel)
         mu[j] = spec.max_multiplier
         status[j] = FD_STATUS_EIGEN
         dense += spec.method == "dense"
     return i, mu, status, dense, verdict_only
+
+
+def map_fd_scheme(metadata: dict) -> str:
+    """The FD scheme a converged map was made with: its ``fd_scheme`` (maps made before the
+    fourth-order FD cells described the second-order scheme ``"verlet"`` in words there)."""
+    name = str(metadata.get("fd_scheme", "verlet"))
+    return name if " " not in name else "verlet"
 
 
 def _needs_eigen_solve(mu, status):
@@ -370,13 +386,15 @@ def _needs_eigen_solve(mu, status):
     return (status != FD_STATUS_EIGEN) & ((status == 0) | near_one)
 
 
-def _eigen_solve_cell(params, omega_rad_s, amplitude_m, segments, cfl, design_heave_m, parallel=True):
+def _eigen_solve_cell(params, omega_rad_s, amplitude_m, segments, cfl, design_heave_m, scheme,
+                      parallel=True):
     from ..physics.linear.fd_floquet import fd_leading_multipliers
 
     return fd_leading_multipliers(params, float(omega_rad_s), float(amplitude_m), int(segments),
                                   n_multipliers=FD_EIGEN_MULTIPLIERS, tol=FD_EIGEN_TOL,
                                   krylov_size=FD_EIGEN_KRYLOV, cfl=float(cfl),
-                                  design_heave_m=float(design_heave_m), parallel=parallel)
+                                  design_heave_m=float(design_heave_m), parallel=parallel,
+                                  scheme=scheme)
 
 
 def eigen_solve_unconverged_cells(grid: GridMap, progress: bool = True,
@@ -403,7 +421,8 @@ def eigen_solve_unconverged_cells(grid: GridMap, progress: bool = True,
     dense = 0
     for count, (i, j) in enumerate(cells, 1):
         spec = _eigen_solve_cell(grid.params, grid.omega_rad_s[i], grid.amplitude_m[j],
-                                 md["fd_segments"], md["fd_cfl"], grid.amplitude_m.max())
+                                 md["fd_segments"], md["fd_cfl"], grid.amplitude_m.max(),
+                                 map_fd_scheme(md))
         v["max_multiplier"][i, j] = spec.max_multiplier
         v["fd_converged"][i, j] = FD_STATUS_EIGEN
         dense += spec.method == "dense"

@@ -12,8 +12,10 @@ The largest |mu| is found by power iteration: x_{k+1} = P x_k / ||P x_k|| from a
 state, with ||x||^2 = sum w^2 + sum (w_t / Omega)^2; the estimate after k periods is the
 geometric mean of the norm growth over the last ``block`` periods (a complex pair of dominant
 multipliers makes single-period ratios oscillate; their geometric mean over a block converges).
-It stops when two successive block estimates agree within ``rtol``, but not before
-``min_periods`` = ln(1e4) / ln(1/d) periods, d = exp(-c T / 2) (c = mu A1 / M): with uniform
+It stops when three successive block estimates agree within ``rtol`` (both changes; two
+estimates alone can agree by chance while a dominant mode is still rising over slower-decaying
+ones: at (0.76 rad/s, 4.70 m, A1 = 27e3) the first two 6-period blocks gave 0.9496 and 0.9491,
+the multiplier is 1.0207), but not before ``min_periods`` = ln(1e4) / ln(1/d) periods, d = exp(-c T / 2) (c = mu A1 / M): with uniform
 linear damping every non-resonant multiplier of this conformally symplectic scheme has modulus
 exactly d, so a random start first shows a steady decay at d, which block agreement alone would
 take for converged; a mode with |mu| >= 1 rises over that bulk by at least 1/d per period and
@@ -45,7 +47,8 @@ from numba import njit, prange
 from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigs
 
 from ..model.params import RiserParams
-from ..nonlinear.fdm import RiserSimulator, _acceleration_nb as _force  # the one force stencil
+from ..nonlinear.fdm import RiserSimulator, _acceleration_nb as _force  # the one second-order stencil
+from ..nonlinear.scheme_names import DEFAULT_SCHEME
 from .floquet import _twin
 
 
@@ -58,14 +61,20 @@ class FdFloquetResult:
     segments: int             # S
     max_multiplier: float     # |mu|max estimate [-]
     periods: int              # heave periods run
-    converged: bool           # two block estimates within rtol
+    converged: bool           # three successive block estimates within rtol
     stable: bool              # max_multiplier <= 1
 
 
-#: The FD Floquet check runs the paper's second-order operator (its compiled linear kernel,
-#: ``_advance_period``, is that scheme's); its verdicts were checked against S = 800 and against
-#: the fourth-order operator of the default simulator scheme (docs/physics-stability.md section 5).
-FD_FLOQUET_SCHEME = "verlet"
+#: Spatial order of the compiled linear kernels per simulator scheme (``_advance_period``: the
+#: scheme's own force stencil, ``fdm._acceleration_nb``, or ``fourth_order._force4``'s expressions
+#: in ``_force4_padded``).
+LINEAR_KERNEL_ORDER = {"verlet": 2, "verlet4": 4}
+
+#: The FD Floquet cells run the nonlinear simulator's default operator (``scheme_names.DEFAULT_SCHEME``:
+#: fourth-order differences, docs/physics-nonlinear.md section 3b); ``"verlet"`` (the paper's
+#: second-order operator, the charts' until issue 12's last pass) stays selectable as the reference.
+#: Verdicts against S = 800 and against the second order: docs/physics-stability.md section 5.
+FD_FLOQUET_SCHEME = DEFAULT_SCHEME
 
 
 def fd_max_multiplier(params: RiserParams, omega_rad_s: float, amplitude_m: float,
@@ -117,8 +126,9 @@ def fd_max_multiplier(params: RiserParams, omega_rad_s: float, amplitude_m: floa
         sim._v /= g
         if (k + 1) % block == 0:
             estimates.append(math.exp(sum(logs[-block:]) / block))
-            if (len(estimates) >= 2 and k + 1 >= min_periods
-                    and abs(estimates[-1] / estimates[-2] - 1.0) <= rtol):
+            if (len(estimates) >= 3 and k + 1 >= min_periods
+                    and abs(estimates[-1] / estimates[-2] - 1.0) <= rtol
+                    and abs(estimates[-2] / estimates[-3] - 1.0) <= rtol):
                 converged = True
                 break
     mu = estimates[-1]
@@ -127,12 +137,17 @@ def fd_max_multiplier(params: RiserParams, omega_rad_s: float, amplitude_m: floa
 
 
 @njit(cache=True)
-def _advance_period(b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit, a_amp, w, v, acc, th):
+def _advance_period(order, b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit, a_amp, w, v, acc, th):
     """One heave period of the linear Verlet scheme (A2 = 0) on (w, v) in place: ``h_unit.size - 1``
-    Strang steps D(dt/2) V(dt) D(dt/2) of
-    w'' = -b4 D4 w + tc [T_{j+1/2}(w_{j+1} - w_j) - T_{j-1/2}(w_j - w_{j-1})] - c w',
-    T = t0h + ssd a h_unit(t), the steps of ``nonlinear.fdm`` (between two steps the two half
-    drag flows exp(-c dt/2) make one exp(-c dt)).  ``acc``, ``th``: work arrays (S + 1, S)."""
+    Strang steps D(dt/2) V(dt) D(dt/2) of w'' = -(K_bend + K_T(t)) w / M - c w' with the simulator
+    scheme's own operator, ``order`` 4 (``"verlet4"``: ``_advance_period4``) or 2 (``"verlet"``),
+    w'' = -b4 D4 w + tc [T_{j+1/2}(w_{j+1} - w_j) - T_{j-1/2}(w_j - w_{j-1})] - c w'
+    (``fdm._acceleration_nb``), T = t0h + ssd a h_unit(t), the steps of ``nonlinear.fdm`` (between
+    two steps the two half drag flows exp(-c dt/2) make one exp(-c dt)).  ``acc``, ``th``: work
+    arrays (S + 1, S)."""
+    if order == 4:
+        _advance_period4(b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit, a_amp, w, v, acc)
+        return
     S = w.size - 1
     half = 0.5 * dt
     nsteps = h_unit.size - 1
@@ -154,8 +169,68 @@ def _advance_period(b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit, a_amp, w
         v[j] *= damp_half
 
 
+@njit(cache=True, error_model="numpy")
+def _force4_padded(g, up, f, t0h, ssd, hn, b4, tc, acc):
+    """acc = a(w) / M at the interior nodes with the fourth-order operator of
+    ``fourth_order._force4`` (the same expressions on every value in the same order, so the same
+    numbers bit for bit) for the linear kernel: w lives in its odd-padded copy ``g`` (S + 5,
+    g[k + 2] = w_k) for the whole period, the tension T = t0h + ssd hn is formed inside the flux
+    loop, and the curvature is written straight into its padded copy ``up``: four passes over
+    the riser instead of seven (1.4-1.5x faster per step at S = 400, measured)."""
+    S = g.size - 5
+    g[1] = -g[3]
+    g[0] = -g[4]
+    g[S + 3] = -g[S + 1]
+    g[S + 4] = -g[S]
+    for k in range(S - 1):
+        up[k + 3] = (-g[k + 1] + 16.0 * g[k + 2] - 30.0 * g[k + 3] + 16.0 * g[k + 4] - g[k + 5]) * (1.0 / 12.0)
+    up[2] = 0.0
+    up[S + 2] = 0.0
+    up[1] = -up[3]
+    up[0] = -up[4]
+    up[S + 3] = -up[S + 1]
+    up[S + 4] = -up[S]
+    for k in range(S):
+        sk = (g[k + 1] - 27.0 * g[k + 2] + 27.0 * g[k + 3] - g[k + 4]) * (1.0 / 24.0)
+        f[k + 1] = (t0h[k] + ssd[k] * hn) * sk
+    f[0] = f[1]
+    f[S + 1] = f[S]
+    for k in range(S - 1):
+        bend = (-up[k + 1] + 16.0 * up[k + 2] - 30.0 * up[k + 3] + 16.0 * up[k + 4] - up[k + 5]) * (1.0 / 12.0)
+        div = (f[k] - 27.0 * f[k + 1] + 27.0 * f[k + 2] - f[k + 3]) * (1.0 / 24.0)
+        acc[k + 1] = -b4 * bend + tc * div
+
+
+@njit(cache=True, error_model="numpy")
+def _advance_period4(b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit, a_amp, w, v, acc):
+    """``_advance_period`` with the fourth-order operator (``_force4_padded``): the same steps
+    and operations as the second-order body, on the padded copy of w (copied in and out once
+    per period)."""
+    S = w.size - 1
+    half = 0.5 * dt
+    nsteps = h_unit.size - 1
+    g = np.zeros(S + 5)
+    up = np.zeros(S + 5)
+    f = np.empty(S + 2)
+    for k in range(S - 1):
+        g[k + 3] = w[k + 1]                    # g[2] = g[S + 2] = 0: the hinges
+    _force4_padded(g, up, f, t0h, ssd, a_amp * h_unit[0], b4, tc, acc)
+    for i in range(nsteps):
+        de = damp_half if i == 0 else damp_full
+        for k in range(S - 1):
+            vk = v[k + 1] * de + half * acc[k + 1]
+            v[k + 1] = vk
+            g[k + 3] += dt * vk
+        _force4_padded(g, up, f, t0h, ssd, a_amp * h_unit[i + 1], b4, tc, acc)
+        for k in range(S - 1):
+            v[k + 1] += half * acc[k + 1]
+    for k in range(S - 1):
+        v[k + 1] *= damp_half
+        w[k + 1] = g[k + 3]
+
+
 @njit(cache=True, parallel=True)
-def _period_map_columns(b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit, a_amp, omega, X):
+def _period_map_columns(order, b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit, a_amp, omega, X):
     """One period applied to each column of X (2 (S - 1), m), state x = (w_1..w_{S-1},
     w_t,1..w_t,{S-1} / Omega), in place; columns in parallel."""
     n1 = X.shape[0] // 2
@@ -168,19 +243,19 @@ def _period_map_columns(b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit, a_am
         for j in range(n1):
             w[j + 1] = X[j, c]
             v[j + 1] = omega * X[n1 + j, c]
-        _advance_period(b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit, a_amp, w, v, acc, th)
+        _advance_period(order, b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit, a_amp, w, v, acc, th)
         for j in range(n1):
             X[j, c] = w[j + 1]
             X[n1 + j, c] = v[j + 1] / omega
 
 
 @njit(cache=True, parallel=True)
-def _power_iteration_kernel(b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit, amplitudes,
+def _power_iteration_kernel(order, b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit, amplitudes,
                             omega, w0, v0, block, rtol, min_periods, max_periods, verdict_factor):
     """Power iteration of the linear Verlet scheme (A2 = 0) per amplitude (module docstring).
 
-    One period: ``_advance_period``.  Stops per amplitude when two successive
-    block estimates agree within ``rtol`` (status 1), or, if ``verdict_factor`` > 0, when the
+    One period: ``_advance_period``.  Stops per amplitude when three successive
+    block estimates agree within ``rtol`` (both changes; status 1), or, if ``verdict_factor`` > 0, when the
     last two block changes are both smaller than |ln mu| / ``verdict_factor`` (status 2: the
     estimate still moves, but the verdict mu <> 1 no longer can: the changes of a power
     iteration shrink geometrically, so what is left is below ~verdict_factor x the last change
@@ -202,10 +277,11 @@ def _power_iteration_kernel(b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit, 
         logs = np.empty(max_periods)
         last = -1.0
         change_prev = np.inf
+        rel_prev = np.inf
         n_est = 0
         mu[ja] = np.nan
         for k in range(max_periods):
-            _advance_period(b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit, a_amp, w, v, acc, th)
+            _advance_period(order, b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit, a_amp, w, v, acc, th)
             g2 = 0.0
             for j in range(S + 1):
                 g2 += w[j] * w[j] + v[j] * v[j] * inv_om2
@@ -228,8 +304,9 @@ def _power_iteration_kernel(b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit, 
                 mu[ja] = last
                 if n_est >= 2:
                     change = abs(math.log(last / prev))
+                    rel = abs(last / prev - 1.0)
                     if k + 1 >= min_periods:
-                        if abs(last / prev - 1.0) <= rtol:
+                        if rel <= rtol and rel_prev <= rtol:
                             conv[ja] = 1
                             break
                         margin = abs(math.log(last))
@@ -238,6 +315,7 @@ def _power_iteration_kernel(b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit, 
                             conv[ja] = 2
                             break
                     change_prev = change
+                    rel_prev = rel
     return mu, periods, conv
 
 
@@ -268,16 +346,18 @@ class FdFloquetRow:
 def fd_max_multipliers(params: RiserParams, omega_rad_s: float, amplitudes_m, segments: int = 400,
                        *, block: int = 6, rtol: float = 1e-3, max_periods: int = 400,
                        seed: int = 0, verdict_factor: float = 0.0, cfl: float = 0.5,
-                       design_heave_m: float | None = None, parallel: bool = True) -> FdFloquetRow:
+                       design_heave_m: float | None = None, parallel: bool = True,
+                       scheme: str = FD_FLOQUET_SCHEME) -> FdFloquetRow:
     """``fd_max_multiplier`` for many amplitudes of one Omega on the compiled linear kernel.
 
     ``verdict_factor`` > 0 also stops where the verdict is settled (``_power_iteration_kernel``):
     the maps use 10, which leaves |mu| less accurate than ``rtol`` where the iteration
     converges slowly, but not on the wrong side of 1.  ``cfl``, ``design_heave_m``: the
-    simulator's step rule (the maps: 0.9 of the Verlet limit at the chart's largest heave,
-    about 1.85 x the simulator's default step; (omega dt)^2 / 24 <= 0.2 % for omega <= 10 rad/s).
+    simulator's step rule (the maps: 0.3 of the Verlet limit at the chart's largest heave,
+    6.1 ms at S = 400 against the simulator's 8.7 ms: at tongue edges the multiplier moves with
+    the step, docs/physics-stability.md section 5).
     ``parallel``: amplitudes in numba threads, or all in this thread (worker processes; the same
-    numbers)."""
+    numbers).  ``scheme``: the simulator scheme whose operator the kernel runs (``LINEAR_KERNEL_ORDER``)."""
     if not (math.isfinite(omega_rad_s) and omega_rad_s > 0):
         raise ValueError(f"omega_rad_s must be finite and > 0, got {omega_rad_s!r}")
     amps = np.ascontiguousarray(np.atleast_1d(np.asarray(amplitudes_m, dtype=float)))
@@ -286,7 +366,7 @@ def fd_max_multipliers(params: RiserParams, omega_rad_s: float, amplitudes_m, se
     if block < 1 or max_periods < 2 * block:
         raise ValueError(f"need block >= 1 and max_periods >= 2 block, got {block}, {max_periods}")
     lin = _LinearScheme.build(params, omega_rad_s, float(amps.max(initial=0.0)), segments, cfl,
-                              design_heave_m, seed, "fd_max_multipliers")
+                              design_heave_m, seed, "fd_max_multipliers", scheme)
     period = 2.0 * math.pi / omega_rad_s
     c = params.linear_damping_per_s
     min_periods = (int(math.ceil(math.log(1e4) / (0.5 * c * period))) if c > 0 else max_periods)
@@ -301,17 +381,21 @@ def fd_max_multipliers(params: RiserParams, omega_rad_s: float, amplitudes_m, se
 
 @dataclass(frozen=True)
 class _LinearScheme:
-    """The compiled linear scheme's coefficients for one Omega (``_advance_period``'s first eight
+    """The compiled linear scheme's coefficients for one Omega (``_advance_period``'s first nine
     arguments) and the seeded start of ``fd_max_multiplier``."""
 
     segments: int               # S
-    coefficients: tuple         # (b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit)
+    coefficients: tuple         # (order, b4, tc, t0h, ssd, damp_half, damp_full, dt, h_unit)
     w0: np.ndarray              # (S + 1,) start displacement [m], unit norm with v0
     v0: np.ndarray              # (S + 1,) start velocity [m/s]
 
     @classmethod
-    def build(cls, params, omega_rad_s, amplitude_max_m, segments, cfl, design_heave_m, seed, who):
-        sim = RiserSimulator(params.replace(a2=0.0), segments, scheme=FD_FLOQUET_SCHEME, initial_amplitude=0.0, cfl=cfl,
+    def build(cls, params, omega_rad_s, amplitude_max_m, segments, cfl, design_heave_m, seed, who,
+              scheme=FD_FLOQUET_SCHEME):
+        if scheme not in LINEAR_KERNEL_ORDER:
+            raise ValueError(f"{who}: no compiled linear kernel for scheme {scheme!r}; "
+                             f"known: {tuple(LINEAR_KERNEL_ORDER)} (fd_max_multiplier runs any)")
+        sim = RiserSimulator(params.replace(a2=0.0), segments, scheme=scheme, initial_amplitude=0.0, cfl=cfl,
                              design_heave_m=design_heave_m)
         d = sim.disc
         if d.n_axial_states:
@@ -326,7 +410,7 @@ class _LinearScheme:
         n0 = math.sqrt(float(np.dot(w0, w0)) + float(np.dot(v0, v0)) / omega_rad_s**2)
         n, dt = sim.plan_steps(2.0 * math.pi / omega_rad_s, float(amplitude_max_m))
         c = params.linear_damping_per_s
-        coef = (d.bend_coef, d.tens_coef, d.t0_half_n, np.ascontiguousarray(d.ss_d, dtype=float),
+        coef = (LINEAR_KERNEL_ORDER[scheme], d.bend_coef, d.tens_coef, d.t0_half_n, np.ascontiguousarray(d.ss_d, dtype=float),
                 math.exp(-0.5 * c * dt), math.exp(-c * dt), dt,
                 np.sin(omega_rad_s * dt * np.arange(n + 1)))
         return cls(segments=S, coefficients=coef, w0=w0 / n0, v0=v0 / n0)
@@ -354,7 +438,7 @@ def fd_leading_multipliers(params: RiserParams, omega_rad_s: float, amplitude_m:
                            segments: int = 400, *, n_multipliers: int = 6, tol: float = 1e-8,
                            krylov_size: int = 30, max_restarts: int = 100, dense: bool = False,
                            seed: int = 0, cfl: float = 0.5, design_heave_m: float | None = None,
-                           parallel: bool = True) -> FdFloquetSpectrum:
+                           parallel: bool = True, scheme: str = FD_FLOQUET_SCHEME) -> FdFloquetSpectrum:
     """Largest Floquet multipliers of the linearized (A2 = 0) FD system by an eigen-solve of the
     one-period map P (the monodromy of the scheme, ``_advance_period``) instead of power iteration.
 
@@ -373,7 +457,8 @@ def fd_leading_multipliers(params: RiserParams, omega_rad_s: float, amplitude_m:
     The scheme is conformally symplectic (Verlet kicks and drifts, exact uniform drag), so the
     multipliers come in pairs mu mu' = d^2, d = exp(-c T / 2), and |mu|max >= d.
     ``cfl``, ``design_heave_m``: the simulator's step rule (``fd_max_multipliers``); ``parallel``:
-    the columns of one product in numba threads (the dense solve) or in this thread."""
+    the columns of one product in numba threads (the dense solve) or in this thread; ``scheme``:
+    the operator (``fd_max_multipliers``)."""
     if not (math.isfinite(omega_rad_s) and omega_rad_s > 0):
         raise ValueError(f"omega_rad_s must be finite and > 0, got {omega_rad_s!r}")
     if not (math.isfinite(amplitude_m) and amplitude_m >= 0):
@@ -385,7 +470,7 @@ def fd_leading_multipliers(params: RiserParams, omega_rad_s: float, amplitude_m:
                          f"{max_restarts}, {tol}")
     om, a = float(omega_rad_s), float(amplitude_m)
     lin = _LinearScheme.build(params, om, a, segments, cfl,
-                              design_heave_m, seed, "fd_leading_multipliers")
+                              design_heave_m, seed, "fd_leading_multipliers", scheme)
     S = lin.segments
     n = 2 * (S - 1)
     count = [0]
