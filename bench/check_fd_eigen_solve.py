@@ -73,7 +73,8 @@ def check_power(grid: GridMap, sample: int) -> None:
         for i, j in cand[rng.choice(len(cand), min(sample, len(cand)), replace=False)]:
             e = fd_leading_multipliers(grid.params, float(grid.omega_rad_s[i]), float(grid.amplitude_m[j]),
                                        int(grid.metadata["fd_segments"]), cfl=float(grid.metadata["fd_cfl"]),
-                                       design_heave_m=float(grid.amplitude_m.max()))
+                                       design_heave_m=float(grid.amplitude_m.max()),
+                                       scheme=sm.map_fd_scheme(grid.metadata))
             errs.append(math.log(mm[i, j] / e.max_multiplier))
             print(f"status {status} ({grid.omega_rad_s[i]:.2f}, {grid.amplitude_m[j]:.2f}): power "
                   f"{mm[i, j]:.5f} eigen {e.max_multiplier:.5f} ln ratio {errs[-1]:+.4f}", flush=True)
@@ -93,7 +94,8 @@ def check_verdict_stop(grid: GridMap, margin: float, from_margin: float = 0.0) -
     for i, j in cells:
         e = fd_leading_multipliers(grid.params, float(grid.omega_rad_s[i]), float(grid.amplitude_m[j]),
                                    int(grid.metadata["fd_segments"]), cfl=float(grid.metadata["fd_cfl"]),
-                                   design_heave_m=float(grid.amplitude_m.max()))
+                                   design_heave_m=float(grid.amplitude_m.max()),
+                                   scheme=sm.map_fd_scheme(grid.metadata))
         worst = max(worst, abs(math.log(mm[i, j] / e.max_multiplier)))
         if (mm[i, j] > 1.0) != (e.max_multiplier > 1.0):
             flips += 1
