@@ -1,7 +1,7 @@
 """Benchmark: Floquet stability maps (paper Fig. 2 set) against a solve_ivp baseline.
 
     PYTHONPATH=riser_monitor .venv/bin/python bench/bench_floquet.py [--cold] [--quick]
-        [--baseline-points 24] [--repeat 1]
+        [--baseline-points 24] [--repeat 1] [--no-converged] [--fd-baseline inprocess|verlet|none]
 
 * compile: first call of the numba kernel (``--cold``: with an empty numba cache, i.e. a
   real JIT compile; otherwise the cached machine code is loaded);
@@ -16,8 +16,11 @@
 * converged default (``stability_maps.converged_floquet_map``: modal N = 16 plus the linearized
   FD cells a > a_cr, Omega <= 1 rad/s; ``--no-converged`` skips it: it is the long one), with
   its FD rows in ``--workers`` one-thread worker processes (``analysis maps``' default: one per
-  CPU) and, interleaved, in this process (``workers=0``: the FD rows' path before the workers);
-  wall seconds only (the workers' CPU is not this process's);
+  CPU) and, interleaved, a baseline (``--fd-baseline``): ``inprocess`` (default: the same chart
+  with its FD rows in this process, ``workers=0``, the path before the workers), ``verlet`` (the
+  same settings with the paper's second-order operator, the charts' FD operator before issue 12's
+  last pass, in the same workers) or ``none``; wall seconds only (the workers' CPU is not this
+  process's);
 * profile by operation count (where the time of the modal kernel goes): RK8 steps over the
   grid, the share of cells where MIN_STEPS binds, multiply-adds per step in the force
   (diag(w2) + e cos G) Y, in the stage sums and in the update.
@@ -41,6 +44,8 @@ def main(argv=None) -> int:
     ap.add_argument("--baseline-points", type=int, default=24)
     ap.add_argument("--repeat", type=int, default=1)
     ap.add_argument("--no-converged", action="store_true", help="skip the converged default set")
+    ap.add_argument("--fd-baseline", choices=("inprocess", "verlet", "none"), default="inprocess",
+                    help="what the converged default set is timed against (module docstring)")
     ap.add_argument("--workers", type=int, default=None,
                     help="worker processes for the converged set's FD rows (default: one per CPU)")
     ap.add_argument("--min-steps-option", type=int, default=None, metavar="K",
@@ -157,22 +162,33 @@ def main(argv=None) -> int:
     if not args.no_converged:
         from riser_monitor.maps.stability_maps import converged_floquet_map, default_workers
         workers = args.workers or default_workers()
-        res, charts = {workers: [], 0: []}, {}
-        for _ in range(args.repeat):       # interleaved: worker processes, this process, ...
-            for w in res:
+        runs = {"shipped": dict(workers=workers)}
+        if args.fd_baseline == "inprocess":
+            runs["baseline"] = dict(workers=0)
+        elif args.fd_baseline == "verlet":
+            runs["baseline"] = dict(workers=workers, scheme="verlet")
+        res, charts = {k: [] for k in runs}, {}
+        for _ in range(args.repeat):       # interleaved: the shipped configuration, the baseline, ...
+            for k, kw in runs.items():
                 t = time.perf_counter()
-                charts[w] = [converged_floquet_map(p, om, am, progress=False, workers=w) for p in panels]
-                res[w].append(time.perf_counter() - t)
-        tw, t0 = statistics.median(res[workers]), statistics.median(res[0])
-        flips = sum(int((a.variables["unstable"] != b.variables["unstable"]).sum())
-                    for a, b in zip(charts[workers], charts[0]))
-        same = all(np.array_equal(a.variables["max_multiplier"], b.variables["max_multiplier"])
-                   for a, b in zip(charts[workers], charts[0]))
-        print(f"converged default set {n_om} x {n_a} (modal N = {floquet.DEFAULT_N_MODES} + FD cells), "
-              f"medians of {args.repeat}: FD rows in {workers} one-thread worker processes (analysis maps) "
-              f"{tw:.2f} s wall; in this process (workers = 0, the path before the worker rows) {t0:.2f} s "
-              f"wall; speed-up {t0 / tw:.2f}x; verdicts differing {flips}, |mu| bit-identical: {same}",
-              flush=True)
+                charts[k] = [converged_floquet_map(p, om, am, progress=False, **kw) for p in panels]
+                res[k].append(time.perf_counter() - t)
+        tw = statistics.median(res["shipped"])
+        line = (f"converged default set {n_om} x {n_a} (modal N = {floquet.DEFAULT_N_MODES} + FD cells, "
+                f"{charts['shipped'][0].metadata['fd_scheme']} S = {charts['shipped'][0].metadata['fd_segments']}, "
+                f"cfl {charts['shipped'][0].metadata['fd_cfl']}), medians of {args.repeat}: FD rows in {workers} "
+                f"one-thread worker processes (analysis maps) {tw:.2f} s wall")
+        if "baseline" in runs:
+            t0 = statistics.median(res["baseline"])
+            flips = sum(int((a.variables["unstable"] != b.variables["unstable"]).sum())
+                        for a, b in zip(charts["shipped"], charts["baseline"]))
+            same = all(np.array_equal(a.variables["max_multiplier"], b.variables["max_multiplier"])
+                       for a, b in zip(charts["shipped"], charts["baseline"]))
+            what = ("in this process (workers = 0, the path before the worker rows)" if args.fd_baseline == "inprocess"
+                    else "with the second-order operator (scheme verlet, same settings and workers)")
+            line += (f"; baseline {what} {t0:.2f} s wall; ratio baseline / shipped {t0 / tw:.2f}; "
+                     f"verdicts differing {flips}, |mu| bit-identical: {same}")
+        print(line, flush=True)
         print(f"  goal (converged default within 30 s): {'MET' if tw <= 30.0 else 'MISSED'} "
               f"({tw:.1f} s, {tw / 30.0:.1f}x the goal)", flush=True)
     print(f"cpu count {os.cpu_count()}, numba threads {__import__('numba').get_num_threads()}, "
