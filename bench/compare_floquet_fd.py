@@ -16,8 +16,9 @@ to 400 periods, no verdict stop).  Checks, on the 0.1 rad/s x 0.25 m sub-grid of
 * ``low``:  ``--sample`` random modal cells below a_cr against the reference;
 * ``s800``: ``--s800`` random FD cells against the reference at S = 800.
 
-``--reference power --scheme verlet4``: the reference is the linearized fourth-order operator of
-the nonlinear simulator's default scheme (the maps' FD cells use the second-order one).
+``--reference power --scheme verlet``: the reference is the paper's second-order operator (the
+maps' FD cells use the simulator's fourth-order one since issue 12's last pass; ``--reference
+eigen`` solves with the map's own scheme).
 
 Prints every disagreement with both multipliers and a summary per panel and check.
 
@@ -91,7 +92,8 @@ def main(argv=None) -> int:
             for i, j in cells:
                 om, a = float(om_g[i]), float(am_g[j])
                 if args.reference == "eigen":
-                    r = fd_leading_multipliers(p, om, a, segments, cfl=cfl, design_heave_m=heave)
+                    r = fd_leading_multipliers(p, om, a, segments, cfl=cfl, design_heave_m=heave,
+                                               scheme=sm.map_fd_scheme(g.metadata))
                 else:
                     r = fd_max_multiplier(p, om, a, segments, cfl=cfl, design_heave_m=heave, scheme=args.scheme)
                 ref_converged = getattr(r, "converged", True)

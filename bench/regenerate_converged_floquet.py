@@ -35,6 +35,13 @@ def _chunk(job):
     name, lo, hi, part = job
     if part.is_file():
         grid = GridMap.load(part)
+        md = grid.metadata
+        if (sm.map_fd_scheme(md) != sm.FD_FLOQUET_SCHEME or md.get("fd_cfl") != sm.FD_CFL
+                or md.get("fd_segments") != sm.FD_SEGMENTS
+                or md.get("fd_rtol_estimates") != sm.FD_RTOL_ESTIMATES):
+            raise SystemExit(f"{part} was made with other FD settings (scheme {sm.map_fd_scheme(md)}, "
+                             f"cfl {md.get('fd_cfl')}, S {md.get('fd_segments')}); delete it or use "
+                             f"another --out-dir")
         solved = sm.eigen_solve_unconverged_cells(grid, label=f"{name}[{lo}:{hi}]")
         if solved is not grid:                # saved before (all of) its eigen-solve
             solved.save(part)

@@ -182,7 +182,9 @@ def test_linearized_fd_floquet_agrees_with_the_modal_one_where_the_modes_suffice
     fd = fd_max_multiplier(p, 1.6, 3.0, 400)
     assert fd.converged and fd.max_multiplier == pytest.approx(
         floquet.max_multiplier(p, 1.6, 3.0).max_multiplier, rel=5e-3)
+    assert not fd_max_multiplier(p, 1.0, 1.0, 400).converged
     stable = fd_leading_multipliers(p, 1.0, 1.0, 400)
+    assert stable.method == "dense"
     assert stable.max_multiplier == pytest.approx(stable.damping_modulus, rel=1e-9)
     assert stable.max_multiplier == pytest.approx(floquet.max_multiplier(p, 1.0, 1.0).max_multiplier, rel=5e-3)
 

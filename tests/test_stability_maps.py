@@ -137,10 +137,11 @@ def test_default_map_is_converged_in_the_local_buckling_region():
 def test_fd_cells_take_the_verdict_of_the_refined_grid_where_the_second_order_operator_missed_it():
     """Issue 12: the FD cells run the live simulator's fourth-order operator at S = 400.  At two
     tongue-edge cells of the default chart the paper's second-order operator at S = 400 (the
-    charts' FD operator before) has the verdict wrong against the fourth-order S = 800 system,
-    in both directions: (0.21 rad/s, 4.15 m) 0.71 against 1.33, (0.35, 4.40) 1.10 against 0.90
-    (docs/physics-stability.md section 5: 31 of the 32 cells that changed take the S = 800
-    verdict).  The shipped chart has the S = 800 verdict in both."""
+    charts' FD operator before; here at the chart's step) has the verdict wrong against the
+    fourth-order S = 800 system, in both directions (at the old step 0.9: (0.21 rad/s, 4.15 m) 0.71
+    against 1.33, (0.35, 4.40) 1.10 against 0.90; docs/physics-stability.md section 5: all 33
+    cells the last pass changed take the S = 800 verdict).  The shipped chart has the S = 800
+    verdict in both, within 5 % of its |mu|."""
     from riser_monitor.physics.linear.fd_floquet import fd_leading_multipliers
     grid = load_floquet_map(RiserParams())
     kw = dict(cfl=float(grid.metadata["fd_cfl"]), design_heave_m=float(grid.amplitude_m.max()))
@@ -164,10 +165,20 @@ def test_every_shipped_chart_of_figs_2_and_3_is_the_converged_chart(spec):
     md, v = grid.metadata, grid.variables
     assert md["map_method"] == "converged", spec.name
     assert md["fd_unconverged_cells"] == 0 and md["fd_segments"] == 400
-    assert md["fd_scheme"] == sm.FD_FLOQUET_SCHEME
+    assert md["fd_scheme"] == sm.FD_FLOQUET_SCHEME and md["fd_cfl"] == sm.FD_CFL
+    assert md["fd_rtol_estimates"] == sm.FD_RTOL_ESTIMATES == 3
     fd = v["fd_cell"] == 1
     assert int(fd.sum()) == md["fd_cells"]
     assert np.all(grid.amplitude_m[np.nonzero(fd)[1]] > md["fd_critical_set_down_m"])
     near = fd & (np.abs(np.log(v["max_multiplier"])) < sm.FD_EIGEN_BAND)
     assert np.all(v["fd_converged"][near] == sm.FD_STATUS_EIGEN)
     assert np.array_equal(v["max_multiplier"][~fd], v["max_multiplier_modal"][~fd])
+
+
+def test_a_maps_fd_scheme_is_read_from_its_metadata():
+    """``map_fd_scheme``: the scheme name a converged map records; maps made before the
+    fourth-order FD cells described the second-order scheme in words, or not at all."""
+    from riser_monitor.maps.stability_maps import map_fd_scheme
+    assert map_fd_scheme({"fd_scheme": "verlet4"}) == "verlet4"
+    assert map_fd_scheme({"fd_scheme": "verlet (fdm), A2 = 0, step of RiserSimulator.plan_steps"}) == "verlet"
+    assert map_fd_scheme({}) == "verlet"

@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from ..physics.linear.buckling import BucklingMap, critical_set_down_m, static_buckling_map
-from ..physics.linear.fd_floquet import FD_FLOQUET_SCHEME
+from ..physics.linear.fd_floquet import FD_FLOQUET_SCHEME, LINEAR_KERNEL_ORDER, RTOL_ESTIMATES as FD_RTOL_ESTIMATES
 from .store import GridMap, MapMismatchError, load_for_riser
 from .catalogue import find_maps, shipped_listing
 from ..physics.model.params import RiserParams
@@ -196,6 +196,8 @@ def converged_floquet_map(params: RiserParams, omega_grid, amplitude_grid,
 
     if int(workers) < 0:
         raise ValueError(f"workers must be >= 0, got {workers!r}")
+    if scheme not in LINEAR_KERNEL_ORDER:
+        raise ValueError(f"no compiled linear FD kernel for scheme {scheme!r}; known: {tuple(LINEAR_KERNEL_ORDER)}")
     n_req = floquet.DEFAULT_N_MODES if n_modes is None else int(n_modes)
     if modal is None:
         grid = floquet.stability_map(params, omega_grid, amplitude_grid, n_modes, progress=progress,
@@ -257,7 +259,7 @@ def converged_floquet_map(params: RiserParams, omega_grid, amplitude_grid,
                    "with cfl = fd_cfl at the largest heave of the chart",
         "fd_cfl": FD_CFL,
         "fd_rtol": FD_RTOL,
-        "fd_rtol_estimates": 3,                        # successive block estimates within fd_rtol
+        "fd_rtol_estimates": FD_RTOL_ESTIMATES,        # successive block estimates within fd_rtol
         "fd_block_periods": FD_BLOCK,
         "fd_max_periods": FD_MAX_PERIODS,
         "fd_verdict_factor": FD_VERDICT_FACTOR,

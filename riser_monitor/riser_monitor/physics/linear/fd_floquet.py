@@ -76,6 +76,10 @@ LINEAR_KERNEL_ORDER = {"verlet": 2, "verlet4": 4}
 #: Verdicts against S = 800 and against the second order: docs/physics-stability.md section 5.
 FD_FLOQUET_SCHEME = DEFAULT_SCHEME
 
+#: Status 1 (converged) needs this many successive block estimates within ``rtol`` (the power
+#: iterations below; two agreed by chance at (0.76 rad/s, 4.70 m, A1 = 27e3): module docstring).
+RTOL_ESTIMATES = 3
+
 
 def fd_max_multiplier(params: RiserParams, omega_rad_s: float, amplitude_m: float,
                       segments: int = 400, *, block: int = 6, rtol: float = 1e-3,
@@ -84,7 +88,7 @@ def fd_max_multiplier(params: RiserParams, omega_rad_s: float, amplitude_m: floa
     """|mu|max of the linearized (A2 = 0) finite-difference system by power iteration.
 
     ``cfl``, ``design_heave_m``: the simulator's step rule (``RiserSimulator``); ``scheme``: its
-    spatial operator (default the second-order one of the compiled kernels below)."""
+    spatial operator (any simulator scheme; default the live simulator's, ``FD_FLOQUET_SCHEME``)."""
     if not (math.isfinite(omega_rad_s) and omega_rad_s > 0):
         raise ValueError(f"omega_rad_s must be finite and > 0, got {omega_rad_s!r}")
     if not (math.isfinite(amplitude_m) and amplitude_m >= 0):
@@ -126,9 +130,9 @@ def fd_max_multiplier(params: RiserParams, omega_rad_s: float, amplitude_m: floa
         sim._v /= g
         if (k + 1) % block == 0:
             estimates.append(math.exp(sum(logs[-block:]) / block))
-            if (len(estimates) >= 3 and k + 1 >= min_periods
-                    and abs(estimates[-1] / estimates[-2] - 1.0) <= rtol
-                    and abs(estimates[-2] / estimates[-3] - 1.0) <= rtol):
+            if (len(estimates) >= RTOL_ESTIMATES and k + 1 >= min_periods
+                    and all(abs(estimates[-m] / estimates[-m - 1] - 1.0) <= rtol
+                            for m in range(1, RTOL_ESTIMATES))):
                 converged = True
                 break
     mu = estimates[-1]
@@ -306,7 +310,7 @@ def _power_iteration_kernel(order, b4, tc, t0h, ssd, damp_half, damp_full, dt, h
                     change = abs(math.log(last / prev))
                     rel = abs(last / prev - 1.0)
                     if k + 1 >= min_periods:
-                        if rel <= rtol and rel_prev <= rtol:
+                        if rel <= rtol and rel_prev <= rtol:      # RTOL_ESTIMATES = 3
                             conv[ja] = 1
                             break
                         margin = abs(math.log(last))
