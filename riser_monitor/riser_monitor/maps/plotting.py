@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from ..physics.linear.buckling import BucklingMap
+from .stability_maps import map_fd_scheme
 from .store import GridMap
 
 
@@ -53,9 +54,7 @@ def plot_floquet_panels(maps: list[GridMap], titles: list[str], out_png, suptitl
         md = grid.metadata
         method = f"modal N = {md.get('n_modes', '?')}"
         if md.get("map_method") == "converged":        # issue 12: FD cells above a_cr, low Omega
-            scheme = str(md.get("fd_scheme", ""))
-            scheme = scheme + " " if scheme and " " not in scheme else ""
-            method += (f"; linearized FD {scheme}S = {md['fd_segments']} at a > {float(md['fd_critical_set_down_m']):.2f} m, "
+            method += (f"; linearized FD {map_fd_scheme(md)} S = {md['fd_segments']} at a > {float(md['fd_critical_set_down_m']):.2f} m, "
                        f"$\\Omega$ <= {float(md['fd_omega_max_rad_s']):g}")
             fd_om = om[om <= float(md["fd_omega_max_rad_s"]) + 1e-9]
             if fd_om.size:

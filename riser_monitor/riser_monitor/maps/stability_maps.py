@@ -39,7 +39,8 @@ from pathlib import Path
 import numpy as np
 
 from ..physics.linear.buckling import BucklingMap, critical_set_down_m, static_buckling_map
-from ..physics.linear.fd_floquet import FD_FLOQUET_SCHEME, LINEAR_KERNEL_ORDER, RTOL_ESTIMATES as FD_RTOL_ESTIMATES
+from ..physics.linear.fd_floquet import (FD_FLOQUET_SCHEME, RTOL_ESTIMATES as FD_RTOL_ESTIMATES,
+                                         fd_leading_multipliers, fd_max_multipliers, linear_kernel_order)
 from .store import GridMap, MapMismatchError, load_for_riser
 from .catalogue import find_maps, shipped_listing
 from ..physics.model.params import RiserParams
@@ -196,8 +197,7 @@ def converged_floquet_map(params: RiserParams, omega_grid, amplitude_grid,
 
     if int(workers) < 0:
         raise ValueError(f"workers must be >= 0, got {workers!r}")
-    if scheme not in LINEAR_KERNEL_ORDER:
-        raise ValueError(f"no compiled linear FD kernel for scheme {scheme!r}; known: {tuple(LINEAR_KERNEL_ORDER)}")
+    linear_kernel_order(scheme, "converged_floquet_map")       # before the modal part, not after
     n_req = floquet.DEFAULT_N_MODES if n_modes is None else int(n_modes)
     if modal is None:
         grid = floquet.stability_map(params, omega_grid, amplitude_grid, n_modes, progress=progress,
@@ -352,8 +352,6 @@ def _fd_row(job, parallel: bool = False):
     amplitudes, S, design heave, scheme).  Returns (i, |mu| (na,), status (na,) int32, number of dense
     solves, number of cells the power iteration stopped at the verdict (status 2, counted before
     the eigen-solve: metadata ``fd_verdict_only_cells``))."""
-    from ..physics.linear.fd_floquet import fd_max_multipliers
-
     i, params, omega_rad_s, amplitudes_m, segments, design_heave_m, scheme = job
     row = fd_max_multipliers(params, omega_rad_s, amplitudes_m, segments, block=FD_BLOCK,
                              rtol=FD_RTOL, max_periods=FD_MAX_PERIODS,
@@ -381,8 +379,8 @@ def map_fd_scheme(metadata: dict) -> str:
 
 def _needs_eigen_solve(mu, status):
     """FD cells to eigen-solve: power iteration unconverged (status 0) or |ln mu| < the band
-    (its estimate, biased low by up to ~2 % where the verdict stop or a slow convergence ratio
-    ended it, could sit on the wrong side of 1); NaN counts as near.  Not those solved already."""
+    (its estimate, biased low by up to ~10 % (0.104 in ln mu measured) where the verdict stop
+    or a slow convergence ratio ended it, could sit on the wrong side of 1); NaN counts as near.  Not those solved already."""
     with np.errstate(divide="ignore", invalid="ignore"):
         near_one = ~(np.abs(np.log(mu)) >= FD_EIGEN_BAND)
     return (status != FD_STATUS_EIGEN) & ((status == 0) | near_one)
@@ -390,8 +388,6 @@ def _needs_eigen_solve(mu, status):
 
 def _eigen_solve_cell(params, omega_rad_s, amplitude_m, segments, cfl, design_heave_m, scheme,
                       parallel=True):
-    from ..physics.linear.fd_floquet import fd_leading_multipliers
-
     return fd_leading_multipliers(params, float(omega_rad_s), float(amplitude_m), int(segments),
                                   n_multipliers=FD_EIGEN_MULTIPLIERS, tol=FD_EIGEN_TOL,
                                   krylov_size=FD_EIGEN_KRYLOV, cfl=float(cfl),

@@ -70,6 +70,15 @@ class FdFloquetResult:
 #: in ``_force4_padded``).
 LINEAR_KERNEL_ORDER = {"verlet": 2, "verlet4": 4}
 
+
+def linear_kernel_order(scheme: str, who: str) -> int:
+    """The compiled linear kernels' spatial order for ``scheme``; ``ValueError`` naming ``who``
+    for a scheme they do not have (``fd_max_multiplier``, through the simulator, runs any)."""
+    if scheme not in LINEAR_KERNEL_ORDER:
+        raise ValueError(f"{who}: no compiled linear kernel for scheme {scheme!r}; "
+                         f"known: {tuple(LINEAR_KERNEL_ORDER)} (fd_max_multiplier runs any)")
+    return LINEAR_KERNEL_ORDER[scheme]
+
 #: The FD Floquet cells run the nonlinear simulator's default operator (``scheme_names.DEFAULT_SCHEME``:
 #: fourth-order differences, docs/physics-nonlinear.md section 3b); ``"verlet"`` (the paper's
 #: second-order operator, the charts' until issue 12's last pass) stays selectable as the reference.
@@ -396,9 +405,7 @@ class _LinearScheme:
     @classmethod
     def build(cls, params, omega_rad_s, amplitude_max_m, segments, cfl, design_heave_m, seed, who,
               scheme=FD_FLOQUET_SCHEME):
-        if scheme not in LINEAR_KERNEL_ORDER:
-            raise ValueError(f"{who}: no compiled linear kernel for scheme {scheme!r}; "
-                             f"known: {tuple(LINEAR_KERNEL_ORDER)} (fd_max_multiplier runs any)")
+        order = linear_kernel_order(scheme, who)
         sim = RiserSimulator(params.replace(a2=0.0), segments, scheme=scheme, initial_amplitude=0.0, cfl=cfl,
                              design_heave_m=design_heave_m)
         d = sim.disc
@@ -414,7 +421,7 @@ class _LinearScheme:
         n0 = math.sqrt(float(np.dot(w0, w0)) + float(np.dot(v0, v0)) / omega_rad_s**2)
         n, dt = sim.plan_steps(2.0 * math.pi / omega_rad_s, float(amplitude_max_m))
         c = params.linear_damping_per_s
-        coef = (LINEAR_KERNEL_ORDER[scheme], d.bend_coef, d.tens_coef, d.t0_half_n, np.ascontiguousarray(d.ss_d, dtype=float),
+        coef = (order, d.bend_coef, d.tens_coef, d.t0_half_n, np.ascontiguousarray(d.ss_d, dtype=float),
                 math.exp(-0.5 * c * dt), math.exp(-c * dt), dt,
                 np.sin(omega_rad_s * dt * np.arange(n + 1)))
         return cls(segments=S, coefficients=coef, w0=w0 / n0, v0=v0 / n0)
