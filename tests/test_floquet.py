@@ -321,6 +321,31 @@ def test_eigen_solve_of_the_period_map_settles_where_power_iteration_does_not():
         fast.max_multiplier[0], rel=1e-3)
 
 
+def test_step_moves_a_low_omega_multiplier_as_far_as_its_condition_number_lets_it():
+    """Issue 12: why the FD verdicts need a fine step at low Omega.  At (0.19 rad/s, 4.80 m,
+    A1 = 27e3) the riser near the bed is compressed for a quarter of the period and the frozen
+    buckling shapes grow by exp(Lambda), Lambda > 10; the one-period map then amplifies some state by
+    sigma_max / |mu| > 1e5 while |mu| stays near 1, and the dominant eigenvalue is ill-conditioned
+    (kappa = 1 / |y^H x| > 1e5).  Halving the step (cfl 0.3 -> 0.15, S = 200) moves |mu| by more
+    than 2 % there, as the first-order perturbation y^H dP x / (y^H x) predicts (within 20 %).  At
+    (0.80, 4.50), Lambda < 3 and kappa < 10: the same change of step moves |mu| by < 5e-4, again as
+    predicted (within 1e-5)."""
+    from riser_monitor.physics.linear.fd_floquet import fd_period_map_conditioning
+    p = RiserParams().replace(a1=27.0e3)
+    kw = dict(cfl=0.3, reference_cfl=0.15, design_heave_m=5.0)
+    edge = fd_period_map_conditioning(p, 0.19, 4.80, 200, **kw)
+    calm = fd_period_map_conditioning(p, 0.80, 4.50, 200, **kw)
+    moved = edge.max_multiplier - abs(edge.reference_multiplier)
+    assert edge.compression_exponent > 10 and edge.amplification > 1e5 and edge.condition_number > 1e5
+    assert 0.5 < edge.max_multiplier < 2 and abs(moved) > 0.02 * edge.max_multiplier
+    assert edge.first_order_change == pytest.approx(moved, rel=0.2)
+    still = calm.max_multiplier - abs(calm.reference_multiplier)
+    assert calm.compression_exponent < 3 and calm.condition_number < 10 and abs(still) < 5e-4
+    assert calm.first_order_change == pytest.approx(still, abs=1e-5)
+    with pytest.raises(ValueError, match="samples"):
+        fd_period_map_conditioning(p, 0.8, 4.5, 20, samples=1)
+
+
 @pytest.mark.parametrize("n_modes", [5, 8])
 def test_fast_kernel_equals_the_reference_kernel_bit_for_bit(n_modes):
     """Issue 12: the shipped modal kernel does the reference's floating-point operations in the

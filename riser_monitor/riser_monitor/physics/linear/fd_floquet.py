@@ -35,6 +35,12 @@ riser), parallel over amplitudes; the charts use it in the local-buckling region
 (``maps.stability_maps.converged_floquet_map``).  Same steps (``RiserSimulator.plan_steps``),
 same start, same stopping rule; ``fd_max_multiplier`` (through the simulator itself) is the
 check of it (tests/test_floquet.py).
+
+Why the verdict needs a fine step at low Omega above a_cr: the one-period map is strongly
+non-normal there (the compressed riser's frozen buckling shapes grow by about exp(Lambda) per
+period, ``frozen_growth_exponents``), so its dominant eigenvalue is ill-conditioned, with a condition
+number of about exp(Lambda), and the step's error moves it accordingly
+(``fd_period_map_conditioning``; docs/physics-stability.md section 5).
 """
 from __future__ import annotations
 
@@ -513,3 +519,155 @@ def fd_leading_multipliers(params: RiserParams, omega_rad_s: float, amplitude_m:
                              max_multiplier=float(np.abs(mu[0])),
                              damping_modulus=math.exp(-c * math.pi / om), periods=count[0],
                              method=method)
+
+
+def _operator_matrices(lin: _LinearScheme) -> tuple[np.ndarray, np.ndarray]:
+    """(A0, A1) with w'' + c w' = (A0 + h A1) w at the S - 1 inner nodes: the compiled kernel's
+    own force (``_force4_padded`` or ``fdm._acceleration_nb``) applied to unit vectors at heave
+    h = 0 and h = 1 m (the force is linear in w and, through T = t0h + ssd h, affine in h).
+    Symmetric to rounding (central differences of a self-adjoint operator, hinged ends)."""
+    order, b4, tc, t0h, ssd = lin.coefficients[:5]
+    S = lin.segments
+    cols = {0.0: np.empty((S - 1, S - 1)), 1.0: np.empty((S - 1, S - 1))}
+    acc = np.zeros(S + 1)
+    for hn, A in cols.items():
+        for k in range(S - 1):
+            if order == 4:
+                g = np.zeros(S + 5)
+                g[k + 3] = 1.0
+                _force4_padded(g, np.zeros(S + 5), np.empty(S + 2), t0h, ssd, hn, b4, tc, acc)
+            else:
+                w = np.zeros(S + 1)
+                w[k + 1] = 1.0
+                _force(w, t0h + ssd * hn, b4, tc, acc)
+            A[:, k] = acc[1:S]
+    return cols[0.0], cols[1.0] - cols[0.0]
+
+
+def _growth_exponents(lin: _LinearScheme, omega_rad_s: float, amplitudes_m: np.ndarray,
+                      samples: int, table: int = 401) -> np.ndarray:
+    """Lambda per amplitude (``frozen_growth_exponents``) from the largest eigenvalue of the
+    frozen operator A0 + h A1 tabulated at ``table`` heaves over [-a_max, a_max] (it is convex
+    in h: the largest eigenvalue of an affine symmetric family) and interpolated linearly."""
+    A0, A1 = _operator_matrices(lin)
+    A0 = 0.5 * (A0 + A0.T)
+    A1 = 0.5 * (A1 + A1.T)
+    n = A0.shape[0]
+    amax = float(np.max(amplitudes_m, initial=0.0))
+    h = np.linspace(-amax, amax, int(table)) if amax > 0 else np.zeros(1)
+    rate = np.array([math.sqrt(max(0.0, float(scipy.linalg.eigvalsh(A0 + hi * A1, subset_by_index=[n - 1, n - 1])[0])))
+                     for hi in h])
+    theta = np.linspace(0.0, 2.0 * math.pi, int(samples) + 1)
+    out = np.empty(amplitudes_m.size)
+    for k, a in enumerate(amplitudes_m):
+        r = np.interp(a * np.sin(theta), h, rate)
+        out[k] = float(np.sum(0.5 * (r[1:] + r[:-1]) * np.diff(theta))) / omega_rad_s
+    return out
+
+
+def frozen_growth_exponents(params: RiserParams, omega_rad_s: float, amplitudes_m, segments: int = 400, *,
+                            scheme: str = FD_FLOQUET_SCHEME, samples: int = 400) -> np.ndarray:
+    """Lambda(Omega, a) = int_0^T sqrt(max(0, lambda_max(A0 + h(t) A1))) dt, h = a sin(Omega t),
+    T = 2 pi / Omega, for each amplitude: the growth exponent of the locally buckling shapes of
+    the frozen linearized FD operator (w'' + c w' = A w, damping left out) summed over the
+    compressed part of one period; 0 where the riser is never compressed enough to buckle
+    (a <= a_cr).  It is (1 / Omega) x a function of a alone.  Measured (issue 12,
+    docs/physics-stability.md section 5): the condition number kappa of the dominant Floquet
+    multiplier (``fd_period_map_conditioning``) is of the order of exp(Lambda), so Lambda says
+    where a chart's FD verdict is sensitive to the step and the grid.  Cost: one symmetric
+    eigen-solve of size S - 1 per tabulated heave (401), shared by all amplitudes."""
+    if not (math.isfinite(omega_rad_s) and omega_rad_s > 0):
+        raise ValueError(f"omega_rad_s must be finite and > 0, got {omega_rad_s!r}")
+    amps = np.atleast_1d(np.asarray(amplitudes_m, dtype=float))
+    if amps.ndim != 1 or not np.all(np.isfinite(amps)) or np.any(amps < 0):
+        raise ValueError("amplitudes_m must be finite and >= 0")
+    if samples < 2:
+        raise ValueError(f"samples must be >= 2, got {samples!r}")
+    lin = _LinearScheme.build(params, float(omega_rad_s), float(amps.max(initial=0.0)), segments, 0.5, None, 0,
+                              "frozen_growth_exponents", scheme)
+    return _growth_exponents(lin, float(omega_rad_s), amps, samples)
+
+
+@dataclass(frozen=True)
+class FdPeriodMapConditioning:
+    """How sensitive the dominant Floquet multiplier of one FD cell is (one cell, dense P)."""
+
+    omega_rad_s: float            # heave frequency Omega [rad/s]
+    amplitude_m: float            # heave amplitude a [m]
+    segments: int                 # S
+    cfl: float                    # step: this fraction of the Verlet limit (``fd_max_multipliers``)
+    multiplier: complex           # dominant multiplier mu of the one-period map P [-]
+    condition_number: float       # kappa(mu) = 1 / |y^H x|, unit right / left eigenvectors x, y [-]
+    amplification: float          # sigma_max(P) / |mu|: largest growth of a state over one period, relative [-]
+    compression_exponent: float   # Lambda (``frozen_growth_exponents``) [-]
+    reference_cfl: float | None   # the second step, if asked for
+    reference_multiplier: complex | None   # dominant multiplier at reference_cfl
+    first_order_change: float | None       # predicted |mu| - |mu_ref| (see the function)
+
+    @property
+    def max_multiplier(self) -> float:
+        return float(abs(self.multiplier))
+
+
+def fd_period_map_conditioning(params: RiserParams, omega_rad_s: float, amplitude_m: float,
+                               segments: int = 400, *, cfl: float = 0.5, reference_cfl: float | None = None,
+                               design_heave_m: float | None = None, scheme: str = FD_FLOQUET_SCHEME,
+                               samples: int = 400) -> FdPeriodMapConditioning:
+    """Why the dominant multiplier of a low-Omega FD cell moves with the step (issue 12).
+
+    The one-period map P of the linearized scheme (the dense monodromy, 2 (S - 1) periods) is
+    strongly non-normal where part of the riser is compressed at maximum set-down: while
+    T_e < 0 near the bed the frozen operator A(t) = A0 + h(t) A1 (w'' + c w' = A w) has positive
+    eigenvalues lambda, i.e. locally buckling shapes that grow like exp(sqrt(lambda) t), and the
+    largest growth over a period, sigma_max(P), is of the order exp(Lambda) with
+    Lambda = int_0^T sqrt(max(0, lambda_max(A(t)))) dt, while the dominant multiplier mu stays
+    near 1 (the tensile phase carries the grown shape back onto nearly decaying ones).  An
+    eigenvalue of such a matrix is ill-conditioned: a change dP of the map moves it by
+    dmu = y^H dP x / (y^H x) to first order (x, y its right and left eigenvectors), amplified by
+    kappa = 1 / |y^H x| >= 1 (kappa = 1 for a normal matrix).  The step's O(dt^2) error is such a
+    dP, so kappa says where the verdict needs a fine step (and, the same way, a fine grid).
+
+    ``reference_cfl``: P is also built at that step, and ``first_order_change`` is the predicted
+    |mu| - |mu_ref| = Re(conj(mu_ref) dmu) / |mu_ref| with dP = P(cfl) - P(reference_cfl) and the
+    eigenvectors of P(reference_cfl): it should match the actual difference where the
+    first-order theory holds.  ``samples``: quadrature points for Lambda over one period.
+    Cost: one or two dense monodromies (2 (S - 1) periods each, columns in numba threads) and a
+    dense eigen-decomposition with left eigenvectors."""
+    if not (math.isfinite(omega_rad_s) and omega_rad_s > 0):
+        raise ValueError(f"omega_rad_s must be finite and > 0, got {omega_rad_s!r}")
+    if not (math.isfinite(amplitude_m) and amplitude_m >= 0):
+        raise ValueError(f"amplitude_m must be finite and >= 0, got {amplitude_m!r}")
+    if samples < 2:
+        raise ValueError(f"samples must be >= 2, got {samples!r}")
+    om, a = float(omega_rad_s), float(amplitude_m)
+
+    def period_map(step_cfl):
+        lin = _LinearScheme.build(params, om, a, segments, step_cfl, design_heave_m, 0,
+                                  "fd_period_map_conditioning", scheme)
+        X = np.eye(2 * (lin.segments - 1))
+        _period_map_columns(*lin.coefficients, a, om, X)
+        return lin, X
+
+    def dominant(P):
+        mu, yl, xr = scipy.linalg.eig(P, left=True, right=True)
+        i = int(np.argmax(np.abs(mu)))
+        x = xr[:, i] / np.linalg.norm(xr[:, i])
+        y = yl[:, i] / np.linalg.norm(yl[:, i])
+        return complex(mu[i]), x, y
+
+    lin, P = period_map(float(cfl))
+    mu, x, y = dominant(P)
+    kappa = 1.0 / abs(np.vdot(y, x))
+    sigma = float(scipy.linalg.svdvals(P)[0])
+    lam = float(_growth_exponents(lin, om, np.array([a]), samples)[0])
+    mu_ref = change = None
+    if reference_cfl is not None:
+        _, P_ref = period_map(float(reference_cfl))
+        mu_ref, xr, yr = dominant(P_ref)
+        dmu = np.vdot(yr, (P - P_ref) @ xr) / np.vdot(yr, xr)
+        change = float((np.conj(mu_ref) * dmu).real / abs(mu_ref))
+    return FdPeriodMapConditioning(omega_rad_s=om, amplitude_m=a, segments=lin.segments, cfl=float(cfl),
+                                   multiplier=mu, condition_number=float(kappa),
+                                   amplification=sigma / abs(mu), compression_exponent=lam,
+                                   reference_cfl=None if reference_cfl is None else float(reference_cfl),
+                                   reference_multiplier=mu_ref, first_order_change=change)
