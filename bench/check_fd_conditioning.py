@@ -12,13 +12,13 @@ one-period map P of the linearized scheme at the chart's step (``--cfl``, defaul
 * whether the verdict changes between the two steps, and whether the chart's verdict is the
   finer step's.
 
-Cells: ``--cells OMEGA,A ...`` or ``--sample K`` random FD cells with ``--from-margin`` <=
+Cells: ``--cells OMEGA,A ...`` (then ``--sample`` and its filters are not used) or ``--sample K`` random FD cells with ``--from-margin`` <=
 |ln mu| < ``--margin`` (the chart's value) at Omega <= ``--omega-max``: where kappa is largest
 (low Omega: long compressed phase) and the chart's verdict is not protected by the eigen-solve band;
 ``--min-growth-exponent L``: only cells with Lambda >= L.
 
     PYTHONPATH=riser_monitor nice -n 10 .venv/bin/python bench/check_fd_conditioning.py MAP.nc [MAP2.nc ...] \\
-        [--json OUT.json] [--plot OUT.png] [--from-json OUT.json ...] [--cells 0.19,4.80 ...] [--sample 20 --omega-max 0.35 --from-margin 0.05 --margin 0.3] \\
+        [--json OUT.json --tag NAME] [--plot OUT.png] [--from-json OUT.json ...] [--cells 0.19,4.80 ...] [--sample 20 --omega-max 0.35 --from-margin 0.05 --margin 0.3] \\
         [--segments 400] [--cfl 0.3] [--reference-cfl 0.15] [--seed 1]
 
 Cost: two dense monodromies of 2 (S - 1) periods per cell (about 5-10 s at S = 400 on 2 cores).
@@ -37,6 +37,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "riser_monitor")
 
 from riser_monitor.maps import stability_maps as sm  # noqa: E402
 from riser_monitor.maps.store import GridMap  # noqa: E402
+from riser_monitor.physics.linear.floquet import STABILITY_TOLERANCE  # noqa: E402
 from riser_monitor.physics.linear.fd_floquet import (fd_period_map_conditioning,  # noqa: E402
                                                       frozen_growth_exponents)
 
@@ -90,8 +91,9 @@ def check_map(path: Path, args) -> list[dict]:
                    cfl=cfl, reference_cfl=args.reference_cfl, mu=r.max_multiplier, mu_reference=fine,
                    change=r.max_multiplier - fine, first_order_change=r.first_order_change,
                    kappa=r.condition_number, amplification=r.amplification, growth_exponent=r.compression_exponent,
-                   flips=bool((r.max_multiplier > 1.0) != (fine > 1.0)),
-                   chart_ok=bool((v["unstable"][i, j] == 1) == (fine > 1.0 + 1e-6)),
+                   flips=bool((r.max_multiplier > 1.0 + STABILITY_TOLERANCE) != (fine > 1.0 + STABILITY_TOLERANCE)),
+                   chart_ok=bool((v["unstable"][i, j] == 1) == (fine > 1.0 + STABILITY_TOLERANCE)),
+                   same_eigenvalue=bool(r.same_eigenvalue), sample=args.tag,
                    seconds=time.perf_counter() - t0)
         rows.append(row)
         print(f"  ({om:.2f}, {a:.2f}) chart {row['chart']:.4f} (status {row['status']}, fd cell {row['fd_cell']}):"
@@ -99,6 +101,7 @@ def check_map(path: Path, args) -> list[dict]:
               f" (first order {row['first_order_change']:+.5f})  kappa {row['kappa']:.3g}"
               f"  sigma_max/|mu| {row['amplification']:.3g}  Lambda {row['growth_exponent']:.2f}"
               f"{'  VERDICT FLIPS' if row['flips'] else ''}{'' if row['chart_ok'] else '  CHART WRONG'}"
+              f"{'' if row['same_eigenvalue'] else '  (another eigenvalue dominates at the coarser step)'}"
               f"  ({row['seconds']:.1f} s)", flush=True)
     summarize(path.name, rows)
     return rows
@@ -147,7 +150,7 @@ def plot(rows: list[dict], chart_path: Path, out: Path) -> None:
     ax[0].set_ylabel("condition number kappa of the dominant multiplier [-]")
     ax[0].legend(fontsize=8)
     ax[1].set_xlabel("kappa [-]")
-    ax[1].set_ylabel(f"| |mu|(cfl {rows[0]['cfl']}) / |mu|(cfl {rows[0]['reference_cfl']}) - 1 |")
+    ax[1].set_ylabel(f"| |mu|(cfl {rows[0]['cfl']}) / |mu|(cfl {rows[0]['reference_cfl']}) - 1 | (floor 1e-7)")
     ax[1].set_title("step sensitivity of |mu| (S = %d)" % rows[0]["segments"])
     # the growth exponent over the chart: Lambda = G(a) / Omega
     v = chart.variables
@@ -187,11 +190,13 @@ def main(argv=None) -> int:
     ap.add_argument("--cfl", type=float, default=None, help="default: the chart's")
     ap.add_argument("--reference-cfl", type=float, default=0.15)
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--json", type=Path, default=None, help="write every cell's numbers here")
+    ap.add_argument("--json", type=Path, default=None,
+                    help="write every cell's numbers here (with --from-json: the merged cells, each once)")
+    ap.add_argument("--tag", default="", help="stored with each cell as 'sample' (e.g. random, high)")
     ap.add_argument("--plot", type=Path, default=None, help="PNG: kappa against Lambda, step change against "
                     "kappa, Lambda over the first chart")
-    ap.add_argument("--from-json", type=Path, nargs="*", default=None,
-                    help="plot/summarize earlier --json runs instead of computing")
+    ap.add_argument("--from-json", type=Path, nargs="+", default=None,
+                    help="plot/summarize/merge earlier --json runs instead of computing")
     args = ap.parse_args(argv)
     if args.from_json:
         seen, rows = set(), []
@@ -206,7 +211,7 @@ def main(argv=None) -> int:
         rows = [row for path in args.maps for row in check_map(path, args)]
     if len(args.maps) > 1 or args.from_json:
         summarize("all charts", rows)
-    if args.json and not args.from_json:
+    if args.json:
         args.json.write_text(json.dumps(rows, indent=1))
         print(f"wrote {args.json}")
     if args.plot and rows:

@@ -329,7 +329,9 @@ def test_step_moves_a_low_omega_multiplier_as_far_as_its_condition_number_lets_i
     (kappa = 1 / |y^H x| > 1e5).  Halving the step (cfl 0.3 -> 0.15, S = 200) moves |mu| by more
     than 2 % there, as the first-order perturbation y^H dP x / (y^H x) predicts (within 20 %).  At
     (0.80, 4.50), Lambda < 3 and kappa < 10: the same change of step moves |mu| by < 5e-4, again as
-    predicted (within 1e-5)."""
+    predicted (within 5 %).  At S = 60 the dominant multiplier of the first cell is complex (about
+    8i): a 5 % shorter step moves it as predicted within 5 % (the conjugations of y^H and of the
+    projection on |mu| matter there)."""
     from riser_monitor.physics.linear.fd_floquet import fd_period_map_conditioning
     p = RiserParams().replace(a1=27.0e3)
     kw = dict(cfl=0.3, reference_cfl=0.15, design_heave_m=5.0)
@@ -337,13 +339,33 @@ def test_step_moves_a_low_omega_multiplier_as_far_as_its_condition_number_lets_i
     calm = fd_period_map_conditioning(p, 0.80, 4.50, 200, **kw)
     moved = edge.max_multiplier - abs(edge.reference_multiplier)
     assert edge.compression_exponent > 10 and edge.amplification > 1e5 and edge.condition_number > 1e5
-    assert 0.5 < edge.max_multiplier < 2 and abs(moved) > 0.02 * edge.max_multiplier
+    assert 0.5 < edge.max_multiplier < 2 and abs(moved) > 0.02 * edge.max_multiplier and edge.same_eigenvalue
     assert edge.first_order_change == pytest.approx(moved, rel=0.2)
     still = calm.max_multiplier - abs(calm.reference_multiplier)
     assert calm.compression_exponent < 3 and calm.condition_number < 10 and abs(still) < 5e-4
-    assert calm.first_order_change == pytest.approx(still, abs=1e-5)
+    assert calm.first_order_change == pytest.approx(still, rel=0.05)
+    coarse = fd_period_map_conditioning(p, 0.19, 4.80, 60, cfl=0.3, reference_cfl=0.285, design_heave_m=5.0)
+    assert abs(coarse.multiplier.imag) > 5 * abs(coarse.multiplier.real) and coarse.same_eigenvalue
+    assert coarse.first_order_change == pytest.approx(coarse.max_multiplier - abs(coarse.reference_multiplier),
+                                                      rel=0.05)
     with pytest.raises(ValueError, match="samples"):
         fd_period_map_conditioning(p, 0.8, 4.5, 20, samples=1)
+
+
+@pytest.mark.parametrize("scheme", ["verlet4", "verlet"])
+def test_frozen_buckling_growth_starts_at_the_static_buckling_amplitude_of_eq_18(scheme):
+    """The frozen growth exponent Lambda (issue 12) is zero while the riser at maximum set-down is
+    statically stable and positive once it buckles: it switches on between 0.99 and 1.01 a_cr
+    (eq. 18, the Airy solution), for either FD operator at S = 100; it scales like 1 / Omega."""
+    from riser_monitor.physics.linear.buckling import critical_set_down_m
+    from riser_monitor.physics.linear.fd_floquet import frozen_growth_exponents
+    p = RiserParams()
+    a_cr = critical_set_down_m(p)
+    lam = frozen_growth_exponents(p, 1.0, [0.0, 0.99 * a_cr, 1.01 * a_cr, 1.5 * a_cr], 100, scheme=scheme)
+    assert lam[0] == 0.0 and lam[1] == 0.0 and 0.0 < lam[2] < lam[3]
+    assert frozen_growth_exponents(p, 0.25, [1.5 * a_cr], 100, scheme=scheme)[0] == pytest.approx(4 * lam[3], rel=1e-12)
+    with pytest.raises(ValueError, match="amplitudes_m"):
+        frozen_growth_exponents(p, 1.0, [-1.0], 100)
 
 
 @pytest.mark.parametrize("n_modes", [5, 8])

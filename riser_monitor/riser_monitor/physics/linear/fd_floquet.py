@@ -53,7 +53,8 @@ from numba import njit, prange
 from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigs
 
 from ..model.params import RiserParams
-from ..nonlinear.fdm import RiserSimulator, _acceleration_nb as _force  # the one second-order stencil
+from ..nonlinear.classify import lowest_eigenvalue_per_s2
+from ..nonlinear.fdm import RiserSimulator, _acceleration_nb as _force, discretization_for  # the one second-order stencil
 from ..nonlinear.scheme_names import DEFAULT_SCHEME
 from .floquet import _twin
 
@@ -521,42 +522,22 @@ def fd_leading_multipliers(params: RiserParams, omega_rad_s: float, amplitude_m:
                              method=method)
 
 
-def _operator_matrices(lin: _LinearScheme) -> tuple[np.ndarray, np.ndarray]:
-    """(A0, A1) with w'' + c w' = (A0 + h A1) w at the S - 1 inner nodes: the compiled kernel's
-    own force (``_force4_padded`` or ``fdm._acceleration_nb``) applied to unit vectors at heave
-    h = 0 and h = 1 m (the force is linear in w and, through T = t0h + ssd h, affine in h).
-    Symmetric to rounding (central differences of a self-adjoint operator, hinged ends)."""
-    order, b4, tc, t0h, ssd = lin.coefficients[:5]
-    S = lin.segments
-    cols = {0.0: np.empty((S - 1, S - 1)), 1.0: np.empty((S - 1, S - 1))}
-    acc = np.zeros(S + 1)
-    for hn, A in cols.items():
-        for k in range(S - 1):
-            if order == 4:
-                g = np.zeros(S + 5)
-                g[k + 3] = 1.0
-                _force4_padded(g, np.zeros(S + 5), np.empty(S + 2), t0h, ssd, hn, b4, tc, acc)
-            else:
-                w = np.zeros(S + 1)
-                w[k + 1] = 1.0
-                _force(w, t0h + ssd * hn, b4, tc, acc)
-            A[:, k] = acc[1:S]
-    return cols[0.0], cols[1.0] - cols[0.0]
-
-
-def _growth_exponents(lin: _LinearScheme, omega_rad_s: float, amplitudes_m: np.ndarray,
-                      samples: int, table: int = 401) -> np.ndarray:
-    """Lambda per amplitude (``frozen_growth_exponents``) from the largest eigenvalue of the
-    frozen operator A0 + h A1 tabulated at ``table`` heaves over [-a_max, a_max] (it is convex
-    in h: the largest eigenvalue of an affine symmetric family) and interpolated linearly."""
-    A0, A1 = _operator_matrices(lin)
-    A0 = 0.5 * (A0 + A0.T)
-    A1 = 0.5 * (A1 + A1.T)
-    n = A0.shape[0]
+def _growth_exponents(params: RiserParams, segments: int, scheme: str, omega_rad_s: float,
+                      amplitudes_m: np.ndarray, samples: int, table: int = 401) -> np.ndarray:
+    """Lambda per amplitude (``frozen_growth_exponents``): the frozen stiffness K/M of the
+    scheme's operator (``fdm.discretization_for``; the compiled kernels' force is -K w, tested in
+    tests/test_fourth_order.py) with T = T_0 + k h g, its lowest eigenvalue
+    (``classify.lowest_eigenvalue_per_s2``, banded) tabulated at ``table`` heaves over
+    [-a_max, a_max] and interpolated linearly (lambda_max(A) = -lambda_min(K/M) is convex in h:
+    the largest eigenvalue of an affine symmetric family)."""
+    disc = discretization_for(params, int(segments), scheme)
+    if disc.n_axial_states:
+        raise ValueError(f"frozen growth exponents need a tension fluctuation without axial states "
+                         f"(tension model {params.tension_model!r})")
     amax = float(np.max(amplitudes_m, initial=0.0))
     h = np.linspace(-amax, amax, int(table)) if amax > 0 else np.zeros(1)
-    rate = np.array([math.sqrt(max(0.0, float(scipy.linalg.eigvalsh(A0 + hi * A1, subset_by_index=[n - 1, n - 1])[0])))
-                     for hi in h])
+    ssd = np.asarray(disc.ss_d, dtype=float)
+    rate = np.array([math.sqrt(max(0.0, -lowest_eigenvalue_per_s2(disc, disc.t0_half_n + ssd * hi))) for hi in h])
     theta = np.linspace(0.0, 2.0 * math.pi, int(samples) + 1)
     out = np.empty(amplitudes_m.size)
     for k, a in enumerate(amplitudes_m):
@@ -569,13 +550,14 @@ def frozen_growth_exponents(params: RiserParams, omega_rad_s: float, amplitudes_
                             scheme: str = FD_FLOQUET_SCHEME, samples: int = 400) -> np.ndarray:
     """Lambda(Omega, a) = int_0^T sqrt(max(0, lambda_max(A0 + h(t) A1))) dt, h = a sin(Omega t),
     T = 2 pi / Omega, for each amplitude: the growth exponent of the locally buckling shapes of
-    the frozen linearized FD operator (w'' + c w' = A w, damping left out) summed over the
+    the frozen linearized FD operator (w'' + c w' = A w with A = A0 + h A1 = -K(T_0 + k h g) / M,
+    damping left out) summed over the
     compressed part of one period; 0 where the riser is never compressed enough to buckle
     (a <= a_cr).  It is (1 / Omega) x a function of a alone.  Measured (issue 12,
     docs/physics-stability.md section 5): the condition number kappa of the dominant Floquet
     multiplier (``fd_period_map_conditioning``) is of the order of exp(Lambda), so Lambda says
     where a chart's FD verdict is sensitive to the step and the grid.  Cost: one symmetric
-    eigen-solve of size S - 1 per tabulated heave (401), shared by all amplitudes."""
+    banded eigen-solve of size S - 1 per tabulated heave (401), shared by all amplitudes."""
     if not (math.isfinite(omega_rad_s) and omega_rad_s > 0):
         raise ValueError(f"omega_rad_s must be finite and > 0, got {omega_rad_s!r}")
     amps = np.atleast_1d(np.asarray(amplitudes_m, dtype=float))
@@ -583,9 +565,8 @@ def frozen_growth_exponents(params: RiserParams, omega_rad_s: float, amplitudes_
         raise ValueError("amplitudes_m must be finite and >= 0")
     if samples < 2:
         raise ValueError(f"samples must be >= 2, got {samples!r}")
-    lin = _LinearScheme.build(params, float(omega_rad_s), float(amps.max(initial=0.0)), segments, 0.5, None, 0,
-                              "frozen_growth_exponents", scheme)
-    return _growth_exponents(lin, float(omega_rad_s), amps, samples)
+    linear_kernel_order(scheme, "frozen_growth_exponents")
+    return _growth_exponents(params, segments, scheme, float(omega_rad_s), amps, samples)
 
 
 @dataclass(frozen=True)
@@ -603,6 +584,7 @@ class FdPeriodMapConditioning:
     reference_cfl: float | None   # the second step, if asked for
     reference_multiplier: complex | None   # dominant multiplier at reference_cfl
     first_order_change: float | None       # predicted |mu| - |mu_ref| (see the function)
+    same_eigenvalue: bool | None           # P's eigenvalue nearest mu_ref is P's dominant one
 
     @property
     def max_multiplier(self) -> float:
@@ -630,7 +612,9 @@ def fd_period_map_conditioning(params: RiserParams, omega_rad_s: float, amplitud
     ``reference_cfl``: P is also built at that step, and ``first_order_change`` is the predicted
     |mu| - |mu_ref| = Re(conj(mu_ref) dmu) / |mu_ref| with dP = P(cfl) - P(reference_cfl) and the
     eigenvectors of P(reference_cfl): it should match the actual difference where the
-    first-order theory holds.  ``samples``: quadrature points for Lambda over one period.
+    first-order theory holds, and if ``same_eigenvalue`` (the dominant multipliers of the two maps are
+    one eigenvalue moved, not two that swapped order).  ``samples``: quadrature points for Lambda
+    over one period.
     Cost: one or two dense monodromies (2 (S - 1) periods each, columns in numba threads) and a
     dense eigen-decomposition with left eigenvectors."""
     if not (math.isfinite(omega_rad_s) and omega_rad_s > 0):
@@ -653,21 +637,23 @@ def fd_period_map_conditioning(params: RiserParams, omega_rad_s: float, amplitud
         i = int(np.argmax(np.abs(mu)))
         x = xr[:, i] / np.linalg.norm(xr[:, i])
         y = yl[:, i] / np.linalg.norm(yl[:, i])
-        return complex(mu[i]), x, y
+        return complex(mu[i]), x, y, mu
 
     lin, P = period_map(float(cfl))
-    mu, x, y = dominant(P)
+    mu, x, y, spectrum = dominant(P)
     kappa = 1.0 / abs(np.vdot(y, x))
     sigma = float(scipy.linalg.svdvals(P)[0])
-    lam = float(_growth_exponents(lin, om, np.array([a]), samples)[0])
-    mu_ref = change = None
+    lam = float(_growth_exponents(params, lin.segments, scheme, om, np.array([a]), samples)[0])
+    mu_ref = change = same = None
     if reference_cfl is not None:
         _, P_ref = period_map(float(reference_cfl))
-        mu_ref, xr, yr = dominant(P_ref)
+        mu_ref, xr, yr, _ = dominant(P_ref)
         dmu = np.vdot(yr, (P - P_ref) @ xr) / np.vdot(yr, xr)
         change = float((np.conj(mu_ref) * dmu).real / abs(mu_ref))
+        same = bool(spectrum[int(np.argmin(np.abs(spectrum - mu_ref)))] == mu)
     return FdPeriodMapConditioning(omega_rad_s=om, amplitude_m=a, segments=lin.segments, cfl=float(cfl),
                                    multiplier=mu, condition_number=float(kappa),
                                    amplification=sigma / abs(mu), compression_exponent=lam,
                                    reference_cfl=None if reference_cfl is None else float(reference_cfl),
-                                   reference_multiplier=mu_ref, first_order_change=change)
+                                   reference_multiplier=mu_ref, first_order_change=change,
+                                   same_eigenvalue=same)
