@@ -97,6 +97,23 @@ FD_FLOQUET_SCHEME = DEFAULT_SCHEME
 RTOL_ESTIMATES = 3
 
 
+def _check_cell(omega_rad_s: float, amplitude_m: float) -> None:
+    """ValueError unless Omega is finite and > 0 and a finite and >= 0 (one chart cell)."""
+    if not (math.isfinite(omega_rad_s) and omega_rad_s > 0):
+        raise ValueError(f"omega_rad_s must be finite and > 0, got {omega_rad_s!r}")
+    if not (math.isfinite(amplitude_m) and amplitude_m >= 0):
+        raise ValueError(f"amplitude_m must be finite and >= 0, got {amplitude_m!r}")
+
+
+def _cell_amplitudes(omega_rad_s: float, amplitudes_m) -> np.ndarray:
+    """The amplitudes of one Omega as a contiguous 1-D float array, checked as ``_check_cell``."""
+    _check_cell(omega_rad_s, 0.0)
+    amps = np.ascontiguousarray(np.atleast_1d(np.asarray(amplitudes_m, dtype=float)))
+    if amps.ndim != 1 or not np.all(np.isfinite(amps)) or np.any(amps < 0):
+        raise ValueError("amplitudes_m must be finite and >= 0")
+    return amps
+
+
 def fd_max_multiplier(params: RiserParams, omega_rad_s: float, amplitude_m: float,
                       segments: int = 400, *, block: int = 6, rtol: float = 1e-3,
                       max_periods: int = 400, seed: int = 0, cfl: float = 0.5,
@@ -105,10 +122,7 @@ def fd_max_multiplier(params: RiserParams, omega_rad_s: float, amplitude_m: floa
 
     ``cfl``, ``design_heave_m``: the simulator's step rule (``RiserSimulator``); ``scheme``: its
     spatial operator (any simulator scheme; default the live simulator's, ``FD_FLOQUET_SCHEME``)."""
-    if not (math.isfinite(omega_rad_s) and omega_rad_s > 0):
-        raise ValueError(f"omega_rad_s must be finite and > 0, got {omega_rad_s!r}")
-    if not (math.isfinite(amplitude_m) and amplitude_m >= 0):
-        raise ValueError(f"amplitude_m must be finite and >= 0, got {amplitude_m!r}")
+    _check_cell(omega_rad_s, amplitude_m)
     if block < 1 or max_periods < 2 * block:
         raise ValueError(f"need block >= 1 and max_periods >= 2 block, got {block}, {max_periods}")
     sim = RiserSimulator(params.replace(a2=0.0), segments, scheme=scheme, initial_amplitude=0.0, cfl=cfl,
@@ -378,11 +392,7 @@ def fd_max_multipliers(params: RiserParams, omega_rad_s: float, amplitudes_m, se
     the step, docs/physics-stability.md section 5).
     ``parallel``: amplitudes in numba threads, or all in this thread (worker processes; the same
     numbers).  ``scheme``: the simulator scheme whose operator the kernel runs (``LINEAR_KERNEL_ORDER``)."""
-    if not (math.isfinite(omega_rad_s) and omega_rad_s > 0):
-        raise ValueError(f"omega_rad_s must be finite and > 0, got {omega_rad_s!r}")
-    amps = np.ascontiguousarray(np.atleast_1d(np.asarray(amplitudes_m, dtype=float)))
-    if amps.ndim != 1 or not np.all(np.isfinite(amps)) or np.any(amps < 0):
-        raise ValueError("amplitudes_m must be finite and >= 0")
+    amps = _cell_amplitudes(omega_rad_s, amplitudes_m)
     if block < 1 or max_periods < 2 * block:
         raise ValueError(f"need block >= 1 and max_periods >= 2 block, got {block}, {max_periods}")
     lin = _LinearScheme.build(params, omega_rad_s, float(amps.max(initial=0.0)), segments, cfl,
@@ -433,6 +443,15 @@ class _LinearScheme:
                 np.sin(omega_rad_s * dt * np.arange(n + 1)))
         return cls(segments=S, coefficients=coef, w0=w0 / n0, v0=v0 / n0)
 
+    def apply_period(self, X, amplitude_m: float, omega_rad_s: float, parallel: bool = True) -> np.ndarray:
+        """One period of the scheme applied to each column of X (state (w, w_t / Omega) at the S - 1
+        inner nodes, 2 (S - 1) rows): a new C-ordered (2 (S - 1), m) array; columns in numba
+        threads or, ``parallel=False``, in this thread (the same numbers)."""
+        X = np.array(X, dtype=float, order="C").reshape(2 * (self.segments - 1), -1)
+        kernel = _period_map_columns if parallel else _period_map_columns_serial
+        kernel(*self.coefficients, float(amplitude_m), float(omega_rad_s), X)
+        return X
+
 
 @dataclass(frozen=True)
 class FdFloquetSpectrum:
@@ -477,10 +496,7 @@ def fd_leading_multipliers(params: RiserParams, omega_rad_s: float, amplitude_m:
     ``cfl``, ``design_heave_m``: the simulator's step rule (``fd_max_multipliers``); ``parallel``:
     the columns of one product in numba threads (the dense solve) or in this thread; ``scheme``:
     the operator (``fd_max_multipliers``)."""
-    if not (math.isfinite(omega_rad_s) and omega_rad_s > 0):
-        raise ValueError(f"omega_rad_s must be finite and > 0, got {omega_rad_s!r}")
-    if not (math.isfinite(amplitude_m) and amplitude_m >= 0):
-        raise ValueError(f"amplitude_m must be finite and >= 0, got {amplitude_m!r}")
+    _check_cell(omega_rad_s, amplitude_m)
     if (n_multipliers < 1 or max_restarts < 1 or not tol > 0
             or (not dense and krylov_size < n_multipliers + 2)):
         raise ValueError(f"need n_multipliers >= 1, krylov_size >= n_multipliers + 2 (Arnoldi), "
@@ -493,11 +509,8 @@ def fd_leading_multipliers(params: RiserParams, omega_rad_s: float, amplitude_m:
     n = 2 * (S - 1)
     count = [0]
 
-    period_map = _period_map_columns if parallel else _period_map_columns_serial
-
     def apply(X):
-        X = np.array(X, dtype=float, order="C").reshape(n, -1)
-        period_map(*lin.coefficients, a, om, X)
+        X = lin.apply_period(X, a, om, parallel)
         count[0] += X.shape[1]
         return X
 
@@ -539,11 +552,8 @@ def _growth_exponents(params: RiserParams, segments: int, scheme: str, omega_rad
     ssd = np.asarray(disc.ss_d, dtype=float)
     rate = np.array([math.sqrt(max(0.0, -lowest_eigenvalue_per_s2(disc, disc.t0_half_n + ssd * hi))) for hi in h])
     theta = np.linspace(0.0, 2.0 * math.pi, int(samples) + 1)
-    out = np.empty(amplitudes_m.size)
-    for k, a in enumerate(amplitudes_m):
-        r = np.interp(a * np.sin(theta), h, rate)
-        out[k] = float(np.sum(0.5 * (r[1:] + r[:-1]) * np.diff(theta))) / omega_rad_s
-    return out
+    r = np.interp(np.multiply.outer(amplitudes_m, np.sin(theta)), h, rate)     # (na, samples + 1)
+    return np.trapezoid(r, theta, axis=1) / omega_rad_s
 
 
 def frozen_growth_exponents(params: RiserParams, omega_rad_s: float, amplitudes_m, segments: int = 400, *,
@@ -558,11 +568,7 @@ def frozen_growth_exponents(params: RiserParams, omega_rad_s: float, amplitudes_
     multiplier (``fd_period_map_conditioning``) is of the order of exp(Lambda), so Lambda says
     where a chart's FD verdict is sensitive to the step and the grid.  Cost: one symmetric
     banded eigen-solve of size S - 1 per tabulated heave (401), shared by all amplitudes."""
-    if not (math.isfinite(omega_rad_s) and omega_rad_s > 0):
-        raise ValueError(f"omega_rad_s must be finite and > 0, got {omega_rad_s!r}")
-    amps = np.atleast_1d(np.asarray(amplitudes_m, dtype=float))
-    if amps.ndim != 1 or not np.all(np.isfinite(amps)) or np.any(amps < 0):
-        raise ValueError("amplitudes_m must be finite and >= 0")
+    amps = _cell_amplitudes(omega_rad_s, amplitudes_m)
     if samples < 2:
         raise ValueError(f"samples must be >= 2, got {samples!r}")
     linear_kernel_order(scheme, "frozen_growth_exponents")
@@ -617,10 +623,7 @@ def fd_period_map_conditioning(params: RiserParams, omega_rad_s: float, amplitud
     over one period.
     Cost: one or two dense monodromies (2 (S - 1) periods each, columns in numba threads) and a
     dense eigen-decomposition with left eigenvectors."""
-    if not (math.isfinite(omega_rad_s) and omega_rad_s > 0):
-        raise ValueError(f"omega_rad_s must be finite and > 0, got {omega_rad_s!r}")
-    if not (math.isfinite(amplitude_m) and amplitude_m >= 0):
-        raise ValueError(f"amplitude_m must be finite and >= 0, got {amplitude_m!r}")
+    _check_cell(omega_rad_s, amplitude_m)
     if samples < 2:
         raise ValueError(f"samples must be >= 2, got {samples!r}")
     om, a = float(omega_rad_s), float(amplitude_m)
@@ -628,9 +631,7 @@ def fd_period_map_conditioning(params: RiserParams, omega_rad_s: float, amplitud
     def period_map(step_cfl):
         lin = _LinearScheme.build(params, om, a, segments, step_cfl, design_heave_m, 0,
                                   "fd_period_map_conditioning", scheme)
-        X = np.eye(2 * (lin.segments - 1))
-        _period_map_columns(*lin.coefficients, a, om, X)
-        return lin, X
+        return lin, lin.apply_period(np.eye(2 * (lin.segments - 1)), a, om)
 
     def dominant(P):
         mu, yl, xr = scipy.linalg.eig(P, left=True, right=True)
@@ -650,7 +651,8 @@ def fd_period_map_conditioning(params: RiserParams, omega_rad_s: float, amplitud
         mu_ref, xr, yr, _ = dominant(P_ref)
         dmu = np.vdot(yr, (P - P_ref) @ xr) / np.vdot(yr, xr)
         change = float((np.conj(mu_ref) * dmu).real / abs(mu_ref))
-        same = bool(spectrum[int(np.argmin(np.abs(spectrum - mu_ref)))] == mu)
+        nearest = spectrum[int(np.argmin(np.abs(spectrum - mu_ref)))]
+        same = bool(nearest == mu or nearest == np.conj(mu))      # a complex pair's members: one multiplier
     return FdPeriodMapConditioning(omega_rad_s=om, amplitude_m=a, segments=lin.segments, cfl=float(cfl),
                                    multiplier=mu, condition_number=float(kappa),
                                    amplification=sigma / abs(mu), compression_exponent=lam,
