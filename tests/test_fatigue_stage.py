@@ -204,3 +204,19 @@ def test_pipeline_restart_resumes_the_damage_and_skips_replayed_heave(tmp_path):
     # counted on once the new pipeline's simulator runs (after its first valid heave estimate)
     assert first.counted_time_s + 40.0 < more.counted_time_s <= first.counted_time_s + 60.1
     assert more.store_path.startswith(str(tmp_path))
+
+
+@pytest.mark.parametrize("segments, stations", [(300, 8), (450, 101)])
+def test_a_file_store_opens_and_reopens_where_the_station_depths_are_not_whole_metres(
+        tmp_path, segments, stations):
+    """Depths such as 285.714 m (S = 300, 8 stations) or 17.778 m (S = 450): the store's identity
+    holds them rounded to 1 um, and the store must compare with what it wrote itself."""
+    cfg = MonitorConfig(segments=segments, stations=stations,
+                        fatigue=FatigueConfig(store_path=str(tmp_path)))
+    stage = SimulatorStage(INEXT, cfg, fatigue_store_name="odd")
+    depths = stage.depth_m.copy()
+    assert np.any(np.abs(depths - np.round(depths)) > 1e-3)
+    stage.fatigue.close()
+    again = SimulatorStage(INEXT, cfg, fatigue_store_name="odd")     # the same store, reopened
+    assert np.array_equal(again.depth_m, depths)
+    again.fatigue.close()

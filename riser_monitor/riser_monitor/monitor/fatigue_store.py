@@ -147,9 +147,12 @@ class FatigueStore:
         self._create_bank()
         db.execute("CREATE TABLE progress (id INTEGER PRIMARY KEY CHECK (id = 1), "
                    "last_stamp_s REAL NOT NULL, counted_s REAL NOT NULL, updated TEXT)")
-        meta = dict(self.identity, schema_version=SCHEMA_VERSION, hotspots=self.hotspots,
-                    depth_m=[float(d) for d in depths_m],
-                    created=time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()))
+        # the identity's own depths where it has them (``FatigueStage`` rounds them to 1 um):
+        # ``_check_identity`` compares with those, so storing the unrounded ones made a new store
+        # refuse itself at any depth with more than 6 decimals (S = 300, 8 stations: 285.714 m)
+        meta = {"depth_m": [float(d) for d in depths_m], **self.identity,
+                "schema_version": SCHEMA_VERSION, "hotspots": self.hotspots,
+                "created": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
         db.executemany("INSERT INTO meta VALUES (?, ?)",
                        [(k, json.dumps(v)) for k, v in meta.items()])
         n = self.hotspots
