@@ -50,34 +50,41 @@ def test_welch_degrees_of_freedom_follow_percival_and_walden():
     assert nu == pytest.approx(22.0 / (1.0 + 2.0 * (10.0 / 11.0) * 0.02778), rel=0.01)
 
 
-def test_hs_confidence_interval_covers_the_true_hs_at_its_level():
-    """95 % intervals from the degrees of freedom cover the process's H_s in ~95 % of records."""
+@pytest.mark.parametrize("tp, gamma, duration_s", [(12.0, 3.3, 1200.0), (20.0, 7.0, 1200.0),
+                                                  (16.0, 3.3, 300.0)])
+def test_hs_confidence_interval_covers_the_true_hs_at_its_level(tp, gamma, duration_s):
+    """95 % intervals cover the process's H_s in 95 +- 2 % of Gaussian records: a standard
+    record, a long narrow swell and a provisional 300-s record (docs/sea-state.md: 0.93-0.97
+    over 1500-2000 records each).  The degrees of freedom of a plain variance over the
+    record, 2 T m0^2 / int S^2, gave about 0.92 / 0.89 / 0.82 in such records: a Welch
+    average weighs the record unevenly and its smoothed spectrum under-estimates int S^2."""
     om = np.linspace(0.05, 3.0, 600)
-    src = IrregularHeave(hs_m=6.0, tp_s=12.0, gamma=3.3)
+    src = IrregularHeave(hs_m=6.0, tp_s=tp, gamma=gamma)
     s = src.heave_spectrum(om)
     hs_true = 4.0 * math.sqrt(np.trapezoid(s, om))
-    n = 200
-    covered = 0
-    # Gaussian records of 1200 s from the extremes module's FFT synthesis
+    n = 600
     from riser_monitor.physics.model import extremes as ex
-    rng_recs = _gaussian_records(om, s, n, 1200.0, 1.0 / RATE_HZ)
-    t = np.arange(rng_recs.shape[1]) / RATE_HZ
-    for h in rng_recs:
+    recs = _gaussian_records(om, s, n, duration_s, 1.0 / RATE_HZ)
+    t = np.arange(recs.shape[1]) / RATE_HZ
+    covered = 0
+    for h in recs:
         ss = estimate_sea_state(t, h, CFG)
         covered += ss.hs_lower_m <= hs_true <= ss.hs_upper_m
     lo, hi = ex.binomial_interval(covered, n)
-    assert lo <= 0.95 <= hi + 0.02, f"coverage {covered / n:.3f} [{lo:.3f}, {hi:.3f}]"
+    assert lo <= 0.97 and hi >= 0.93, f"coverage {covered / n:.3f} [{lo:.3f}, {hi:.3f}]"
 
 
-def _gaussian_records(om, s, n, duration_s, dt_s):
-    """n periodic Gaussian records (seeded) with one-sided spectrum s(om)."""
-    m = int(round(duration_s / dt_s))
+def _gaussian_records(om, s, n, duration_s, dt_s, oversample=8):
+    """n Gaussian records (seeded) of ``duration_s`` with one-sided spectrum s(om): the first
+    part of periodic records ``oversample`` times as long, so they are not periodic themselves."""
+    m = int(round(oversample * duration_s / dt_s))
     k = np.arange(m // 2 + 1)
-    omk = 2 * math.pi * k / duration_s
+    omk = 2 * math.pi * k / (m * dt_s)
     sk = np.interp(omk, om, s, left=0.0, right=0.0)
     rng = np.random.default_rng(42)
     g = rng.standard_normal((n, k.size)) + 1j * rng.standard_normal((n, k.size))
-    return np.fft.irfft(g * 0.5 * m * np.sqrt(sk * 2 * math.pi / duration_s), n=m, axis=1)
+    x = np.fft.irfft(g * 0.5 * m * np.sqrt(sk * 2 * math.pi / (m * dt_s)), n=m, axis=1)
+    return x[:, :int(round(duration_s / dt_s))]
 
 
 def test_harmonic_narrow_band_and_multimodal_heave_are_told_apart():
@@ -210,3 +217,16 @@ def test_irregular_source_takes_a_spectrum_file_and_the_storm_is_a_scenario():
     assert isinstance(src, SpectrumHeave) and src.through_rao
     assert isinstance(make_source("irregular", hs_m=6.0, spectrum_file=""), IrregularHeave)
     assert isinstance(make_source("scenario", scenario="storm"), StormHeave)
+
+
+def test_the_sea_state_carries_the_level_of_its_interval_into_its_message():
+    """A configured 80 % interval is labelled 80 % wherever the estimate goes (live node, offline
+    bag: both take the message fields from the estimate itself)."""
+    cfg = replace(CFG, confidence=0.80)
+    t, h = record(IrregularHeave(hs_m=4.0, tp_s=10.0, gamma=3.3, seed=1))
+    ss = estimate_sea_state(t, h, cfg)
+    assert ss.confidence == 0.80 and ss.message_fields()["confidence"] == 0.80
+    lo, hi = hs_interval(ss.m0_m2, ss.dof, 0.80)
+    assert (ss.hs_lower_m, ss.hs_upper_m) == (lo, hi)
+    wide = estimate_sea_state(t, h, CFG)
+    assert wide.hs_lower_m < ss.hs_lower_m and ss.hs_upper_m < wide.hs_upper_m

@@ -125,11 +125,11 @@ def msg_to_heave_estimate(m: HeaveEstimateMsg) -> HeaveEstimate:
 
 
 # ---- SeaState ---------------------------------------------------------------------------
-def sea_state_to_msg(ss: SeaState, frame_id: str = "", confidence: float = 0.95) -> SeaStateMsg:
+def sea_state_to_msg(ss: SeaState, frame_id: str = "") -> SeaStateMsg:
     m = SeaStateMsg()
     m.header.stamp = to_stamp(ss.stamp_s)
     m.header.frame_id = frame_id
-    for name, value in ss.message_fields(confidence).items():
+    for name, value in ss.message_fields().items():
         if name in ("sample_count", "rejected_count", "segments", "segments_skipped",
                     "realizations"):
             value = _u32(value)

@@ -19,11 +19,13 @@ Over the newest ``record_s`` of accepted samples (``monitor/heave.py`` screens t
   neighbours (a Gaussian peak is exact); spectral bandwidth ``q = sqrt(1 - m1^2/(m0 m2))``
   (Vanmarcke; ``nu = q / sqrt(1 - q^2)`` of Longuet-Higgins 1975); Goda's peakedness
   ``Q_p = 2 int omega S^2 d omega / m0^2``; the mean heave;
-* confidence interval of H_s: the variance estimate of a Gaussian record of length T has
-  ``dof = 2 T m0^2 / int S^2 d omega`` equivalent degrees of freedom (one-sided S per rad/s:
-  ``var(m0_hat) = 2 pi int S^2 d omega / T``), the integral corrected for the bias of a Welch
-  estimate with ``nu_w`` degrees of freedom per bin (``E[S_hat^2] = S^2 (1 + 2 / nu_w)``);
-  ``m0 dof / chi2_{dof}`` gives the interval, and ``H_s`` its square root.
+* confidence interval of H_s at ``confidence``: ``m0 dof / chi2_{dof}``, and ``H_s`` its square
+  root, with ``dof = 2 m0^2 / var(m0_hat)`` of the Welch estimate itself: the band's m0 of a
+  Welch average is the quadratic form ``sum_t G_t x_t^2`` of the record (Parseval; G the
+  segments' squared windows), so a Gaussian record has ``var(m0_hat) = 2 sum_tau Gamma(tau)
+  R(tau)^2`` (``m0_lag_weights``), R from the Welch spectrum with the window's lag window
+  divided out, lags below a quarter segment; 95 % intervals cover 0.93-0.97 of Gaussian
+  records (docs/sea-state.md).  The per-bin degrees of freedom of the spectrum are
   ``nu_w = 2 K / (1 + 2 sum_{j<K} (1 - j/K) rho_j^2)`` for K segments (Percival & Walden
   eq. 292b; Hann at 1/2 overlap: rho_1 = 0.167).
 
@@ -195,6 +197,9 @@ class Spectrum:
     segments: int                      # [-] Welch segments averaged
     segments_skipped: int              # [-] segments left out for a gap
     dof_per_bin: float                 # [-] nu_w
+    #: c_tau of var(m0_hat) = 2 sum_tau c_tau R_W(tau)^2 over the lags tau = 0, dt, ... below a
+    #: quarter segment (``m0_lag_weights``)
+    m0_lag_weights: np.ndarray = field(repr=False)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -221,6 +226,7 @@ class SeaState:
     hs_m: float                        # [m] 4 sqrt(m0)
     hs_lower_m: float                  # [m] confidence interval of H_s
     hs_upper_m: float                  # [m]
+    confidence: float = 0.95           # [-] level of that interval (SeaStateConfig.confidence)
     tp_s: float                        # [s]
     peak_frequency_rad_s: float        # [rad/s] 2 pi / T_p
     tz_s: float                        # [s] 2 pi sqrt(m0 / m2)
@@ -267,14 +273,14 @@ class SeaState:
     def basis_peak_frequency_rad_s(self) -> float:
         return 2.0 * math.pi / self.basis_tp_s if self.basis_tp_s > 0 else math.nan
 
-    def message_fields(self, confidence: float = 0.95) -> dict:
+    def message_fields(self) -> dict:
         """The riser_msgs/SeaState fields (all but the header) as plain Python values."""
         e = self.extremes
         nan = math.nan
         d = {name: float(getattr(self, name)) for name in _MSG_FLOATS}
         d.update(provisional=bool(self.provisional), sample_count=int(self.sample_count),
                  rejected_count=int(self.rejected_count), segments=int(self.segments),
-                 segments_skipped=int(self.segments_skipped), confidence=float(confidence),
+                 segments_skipped=int(self.segments_skipped),
                  heave_class=int(self.heave_class), basis_class=int(self.basis_class),
                  changing=bool(self.changing), non_stationary=bool(self.non_stationary),
                  valid=bool(self.valid), reason=self.reason,
@@ -302,7 +308,7 @@ class SeaState:
 
 #: float fields of riser_msgs/SeaState named as in SeaState
 _MSG_FLOATS = ("record_s", "standard_record_s", "coverage", "sample_rate_hz", "segment_s",
-               "overlap", "dof", "mean_m", "hs_m", "hs_lower_m", "hs_upper_m", "tp_s",
+               "overlap", "dof", "mean_m", "hs_m", "hs_lower_m", "hs_upper_m", "confidence", "tp_s",
                "peak_frequency_rad_s", "tz_s", "bandwidth_q", "peakedness_qp", "harmonic_share",
                "line_share", "secondary_peak", "trend_hs_m", "local_share", "local_amplitude_m",
                "local_frequency_rad_s", "basis_stamp_s", "basis_hs_m", "basis_tp_s")
@@ -539,8 +545,13 @@ def welch_spectrum(tr: np.ndarray, tu: np.ndarray, hu: np.ndarray, cfg: SeaState
         if lo == 0 and hi > 0:
             dens[0] *= 0.5
     dof = _hann_dof(nseg, step, int(starts.size))
+    if skipped:
+        lag_w = m0_lag_weights(hann(nseg) ** 2, starts, n_u)
+    else:
+        lag_w = _regular_lag_weights(nseg, step, int(starts.size))
     return (Spectrum(omega_rad_s=omega_band, density_m2_s_rad=dens,
-                     segments=int(starts.size), segments_skipped=skipped, dof_per_bin=dof),
+                     segments=int(starts.size), segments_skipped=skipped, dof_per_bin=dof,
+                     m0_lag_weights=lag_w),
             mean, skipped)
 
 
@@ -617,7 +628,57 @@ def _masked_welch(tr, tu, hu, cfg: SeaStateConfig, dt: float, gaps, starts, nseg
     used = int(use.sum())
     dof = _hann_dof(nseg, step, used) * float(cover[use].mean())
     return Spectrum(omega_rad_s=omega_band, density_m2_s_rad=dens[band], segments=used,
-                    segments_skipped=int((~use).sum()), dof_per_bin=dof)
+                    segments_skipped=int((~use).sum()), dof_per_bin=dof,
+                    m0_lag_weights=m0_lag_weights(wm * wm, starts[use], hu.size))
+
+
+def m0_lag_weights(weights: np.ndarray, starts: np.ndarray, n: int) -> np.ndarray:
+    """Lag weights ``c_tau`` of the variance of a Welch estimate's m0 (``estimate_sea_state``).
+
+    The band's m0 of a Welch average is, by Parseval, the quadratic form
+    ``m0_hat = sum_t G_t x_t^2`` of the record, ``G_t = (1/K) sum_j u_j(t - s_j) / sum u_j``
+    (``u_j`` the squared window of segment j starting at ``s_j``: one row of ``weights`` per
+    segment, or one row for all), ``sum_t G_t = 1``.  For a Gaussian record with
+    autocovariance R: ``var(m0_hat) = 2 sum_{t,t'} G_t G_t' R(t - t')^2
+    = 2 sum_tau Gamma(tau) R(tau)^2``, ``Gamma`` the autocorrelation of G.  R is read from the
+    Welch spectrum itself, whose transform is ``R_W(tau) = lambda(tau) R(tau)`` with lambda the
+    window's lag window (its autocorrelation over its value at 0), so
+    ``c_tau = (2 - delta_tau0) Gamma(tau) / lambda(tau)^2`` for the lags below a quarter
+    segment.  Beyond, 1/lambda^2 amplifies the estimate's noise more than R^2 adds: the cut
+    is where Monte Carlo coverage of Gaussian seas came out right (docs/sea-state.md).
+    """
+    u = np.atleast_2d(np.asarray(weights, dtype=float))
+    nseg = u.shape[1]
+    g = np.zeros(n)
+    for j, s0 in enumerate(starts):
+        row = u[j if u.shape[0] > 1 else 0]
+        g[s0:s0 + nseg] += row / row.sum()
+    g /= max(len(starts), 1)
+    nlag = max(1, nseg // 4)
+    m = 1 << int(math.ceil(math.log2(2 * n)))
+    gamma = np.fft.irfft(np.abs(np.fft.rfft(g, m)) ** 2, m)[:nlag]
+    win = np.sqrt(u.mean(axis=0))                 # the lag window of the (mean) window
+    lam = np.array([float(win[:nseg - k] @ win[k:]) for k in range(nlag)]) / float(win @ win)
+    c = gamma / lam**2
+    c[1:] *= 2.0
+    c.flags.writeable = False
+    return c
+
+
+@functools.lru_cache(maxsize=32)
+def _regular_lag_weights(nseg: int, step: int, segments: int) -> np.ndarray:
+    """``m0_lag_weights`` of ``segments`` Hann segments ``step`` apart (no gap: built once)."""
+    starts = np.arange(segments) * step
+    return m0_lag_weights(hann(nseg) ** 2, starts, int(starts[-1]) + nseg)
+
+
+@functools.lru_cache(maxsize=32)
+def _lag_cosines(omega_key: tuple, dt: float, nlag: int) -> np.ndarray:
+    """cos(omega_k tau) for the lags tau = 0, dt, ... (nlag) and the band's omega_k (read-only)."""
+    om = np.asarray(omega_key)
+    c = np.cos(np.outer(np.arange(nlag) * dt, om))
+    c.flags.writeable = False
+    return c
 
 
 def _segment_power(hu: np.ndarray, starts: np.ndarray, nseg: int) -> np.ndarray:
@@ -772,7 +833,8 @@ def estimate_sea_state(t: np.ndarray, h: np.ndarray, cfg: SeaStateConfig, *,
                  standard_record_s=cfg.record_s, provisional=True, sample_count=n,
                  rejected_count=rejected_count, coverage=0.0, sample_rate_hz=nan,
                  segment_s=cfg.segment_s, overlap=cfg.overlap, segments=0, segments_skipped=0,
-                 dof=nan, mean_m=nan, hs_m=nan, hs_lower_m=nan, hs_upper_m=nan, tp_s=nan,
+                 dof=nan, mean_m=nan, hs_m=nan, hs_lower_m=nan, hs_upper_m=nan,
+                 confidence=cfg.confidence, tp_s=nan,
                  peak_frequency_rad_s=nan, tz_s=nan, bandwidth_q=nan, peakedness_qp=nan,
                  m0_m2=nan, m1_m2_rad_s=nan, m2_m2_rad2_s2=nan, heave_class=HeaveClass.UNKNOWN,
                  harmonic_share=harmonic_share, line_share=nan, secondary_peak=nan,
@@ -824,11 +886,12 @@ def estimate_sea_state(t: np.ndarray, h: np.ndarray, cfg: SeaStateConfig, *,
     if not m0 > 1e-10:                   # sigma below 10 um: nothing but rounding
         return invalid("flat record (no variance in the band)", sample_rate_hz=rate,
                        coverage=coverage)
-    s2 = float((s * s).sum() * d_om) / (1.0 + 2.0 / spec.dof_per_bin)
     used_s = min(span, spec.segments * cfg.segment_s * (1.0 - cfg.overlap)
                  + cfg.overlap * cfg.segment_s)
-    dof = 2.0 * used_s * m0 * m0 / (2.0 * math.pi * s2) if s2 > 0 else nan
-    dof = min(dof, 2.0 * spec.dof_per_bin * om.size)
+    lag_w = spec.m0_lag_weights
+    r_w = (_lag_cosines(tuple(om.tolist()), dt, lag_w.size) @ s) * d_om   # R_W(tau), R_W(0) = m0
+    var_m0 = 2.0 * float(lag_w @ (r_w * r_w))
+    dof = 2.0 * m0 * m0 / var_m0 if var_m0 > 0 else nan
     hs = 4.0 * math.sqrt(m0)
     lo, hi = hs_interval(m0, dof, cfg.confidence)
     wp = _peak(om, s)
@@ -863,7 +926,7 @@ def estimate_sea_state(t: np.ndarray, h: np.ndarray, cfg: SeaStateConfig, *,
         sample_count=n, rejected_count=rejected_count, coverage=coverage, sample_rate_hz=rate,
         segment_s=min(cfg.segment_s, span), overlap=cfg.overlap, segments=spec.segments,
         segments_skipped=spec.segments_skipped, dof=dof, mean_m=mean, hs_m=hs, hs_lower_m=lo,
-        hs_upper_m=hi, tp_s=2.0 * math.pi / wp, peak_frequency_rad_s=wp,
+        hs_upper_m=hi, confidence=cfg.confidence, tp_s=2.0 * math.pi / wp, peak_frequency_rad_s=wp,
         tz_s=2.0 * math.pi * math.sqrt(m0 / m2), bandwidth_q=q, peakedness_qp=qp, m0_m2=m0,
         m1_m2_rad_s=m1, m2_m2_rad2_s2=m2, heave_class=cls, harmonic_share=harmonic_share,
         line_share=ls, secondary_peak=sec, trend_hs_m=trend_hs, local_share=local_r2,

@@ -115,8 +115,7 @@ class HeaveEstimatorNode(ManagedNode):
     def _publish(self, est) -> None:
         self.latest = est
         ss = self.sea.update(est)
-        self.sea_pub.publish(conversions.sea_state_to_msg(ss, self.frame_id,
-                                                          self.sea_config.confidence))
+        self.sea_pub.publish(conversions.sea_state_to_msg(ss, self.frame_id))
         self.pub.publish(conversions.heave_estimate_to_msg(est, self.frame_id))
 
 
