@@ -38,3 +38,52 @@ def test_the_axis_mapping_puts_the_range_corners_on_the_plot_corners():
                    x_max=2.2, y_min=0.0, y_max=5.0, x_label="", y_label="")
     assert ax.to_pixel(0.1, 5.0) == (56, 14)
     assert ax.to_pixel(2.2, 0.0) == (640 - 16, 400 - 44)
+
+
+def test_an_unbounded_remaining_life_is_not_shown_as_unknown():
+    """+inf years (no damage rate) cannot travel in JSON; the snapshot says it is unbounded."""
+    import numpy as np
+
+    from riser_monitor.monitor.fatigue import FatigueSummary
+    view = RiserView("", DashboardConfig())
+    summary = dict(stamp_s=1.0, sn_curve="D-cp", stress_concentration_factor=1.0,
+                   design_fatigue_factor=10.0, depth_m=np.array([0.0, 10.0]), damage=np.zeros(2),
+                   damage_rate_per_year=np.zeros(2), worst_station=0, worst_depth_m=0.0,
+                   max_damage=0.0, max_damage_rate_per_year=0.0, remaining_life_years=math.inf,
+                   counted_time_s=600.0, store_path=":memory:")
+    view.on_fatigue(FatigueSummary(**summary))
+    f = view.snapshot()["fatigue"]
+    assert f["remaining_life_unbounded"] is True
+    view.on_fatigue(FatigueSummary(**{**summary, "remaining_life_years": math.nan}))
+    assert view.snapshot()["fatigue"]["remaining_life_unbounded"] is False   # unknown stays unknown
+
+
+def _server(host):
+    from riser_monitor.dashboard.model import Dashboard
+    from riser_monitor.dashboard.server import DashboardServer
+    return DashboardServer(Dashboard([""], DashboardConfig()), host, 0, token="",
+                           act=lambda *a: {"accepted": True, "message": ""},
+                           chart=lambda name: {}).start()
+
+
+def test_the_page_binds_to_the_ipv6_loopback_and_refuses_a_negative_content_length():
+    import http.client
+    import time
+    server = _server("::1")
+    try:
+        assert not server.token_required
+        conn = http.client.HTTPConnection("::1", server.port, timeout=5)
+        conn.request("GET", "/api/risers")
+        assert json.loads(conn.getresponse().read()) == {"risers": [""], "token_required": False}
+        conn.close()
+        conn = http.client.HTTPConnection("::1", server.port, timeout=5)
+        conn.putrequest("POST", "/api/acknowledge")
+        conn.putheader("Content-Type", "application/json")
+        conn.putheader("Content-Length", "-1")
+        conn.endheaders()
+        t0 = time.monotonic()
+        answer = conn.getresponse()          # before the fix: no answer until the client closed
+        assert answer.status == 400 and time.monotonic() - t0 < 4.0
+        conn.close()
+    finally:
+        server.stop()

@@ -188,6 +188,8 @@ class RiserView:
                 "max_damage": f.max_damage, "worst_depth_m": f.worst_depth_m,
                 "max_damage_rate_per_year": f.max_damage_rate_per_year,
                 "remaining_life_years": f.remaining_life_years,
+                # +inf (no damage rate yet) would reach the page as null, its "unknown"
+                "remaining_life_unbounded": f.remaining_life_years == math.inf,
                 "design_fatigue_factor": f.design_fatigue_factor, "sn_curve": f.sn_curve,
                 "counted_time_s": f.counted_time_s}
         out["trail"] = [[round(t, 2), round(ai, 4), round(oi, 5), lv] for t, ai, oi, lv in self.trail]

@@ -25,6 +25,7 @@ from __future__ import annotations
 import hmac
 import ipaddress
 import json
+import socket
 import threading
 from http import HTTPStatus
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
@@ -56,6 +57,12 @@ def _host_name(header: str) -> str:
     return header.rsplit(":", 1)[0] if header.count(":") == 1 else header
 
 
+class _IPv6Server(ThreadingHTTPServer):
+    """``ThreadingHTTPServer`` on an IPv6 address (the standard one binds IPv4 only)."""
+
+    address_family = socket.AF_INET6
+
+
 class DashboardServer:
     """Serves ``dashboard`` on (host, port) in a background thread.
 
@@ -75,7 +82,8 @@ class DashboardServer:
         self.push_period_s = float(push_period_s)
         self.page = PAGE.read_bytes()
         self.stopping = threading.Event()
-        self.httpd = ThreadingHTTPServer((host, int(port)), self._handler_class())
+        server_class = _IPv6Server if ":" in host else ThreadingHTTPServer   # "::1": IPv6 loopback
+        self.httpd = server_class((host.strip("[]"), int(port)), self._handler_class())
         self.httpd.daemon_threads = True
         self.thread = threading.Thread(target=self.httpd.serve_forever, name="dashboard-http",
                                        daemon=True)
@@ -199,6 +207,8 @@ class DashboardServer:
                     return
                 try:
                     n = int(self.headers.get("Content-Length", "0"))
+                    if n < 0:                  # read(-1) would wait for the client to close
+                        raise ValueError(f"Content-Length {n} < 0")
                     body = json.loads(self.rfile.read(min(n, 65536)) or b"{}")
                     action = str(body.get("action", ""))
                     duration_s = float(body.get("duration_s", 0.0) or 0.0)
