@@ -145,3 +145,26 @@ def test_offline_refuses_bags_it_cannot_analyse(tmp_path):
         w.add_topic("/platform/heave", "geometry_msgs/msg/PointStamped")
     with pytest.raises(MissingTopicError, match="holds no message"):
         analyze_bag(empty, progress=False)
+
+
+def test_output_never_replaces_the_input_or_a_recording_only_an_earlier_analysis(tmp_path):
+    import shutil
+
+    from riser_monitor.bag.offline import OutputRefusedError
+    bag = tmp_path / "in.mcap"
+    shutil.copy(BAGS / MANIFEST[SAMPLE_BAGS[0]]["file"], bag)
+    recording = tmp_path / "other_recording.mcap"
+    shutil.copy(bag, recording)
+    notes = tmp_path / "notes.txt"
+    notes.write_text("keep me")
+    before = {p: p.read_bytes() for p in (bag, recording, notes)}
+    for target, words in ((bag, "is the input bag"), (recording, "holds a recording"),
+                          (notes, "not an analysis output")):
+        with pytest.raises(OutputRefusedError, match=words):
+            analyze_bag(bag, output=target, progress=False)
+    assert {p: p.read_bytes() for p in before} == before          # nothing lost
+    assert not list(tmp_path.glob("*.fatigue.sqlite"))
+    out = tmp_path / "analysis.mcap"
+    analyze_bag(bag, output=out, progress=False)
+    analyze_bag(bag, output=out, progress=False)                   # its own output: replaced
+    assert BagReader(out).topics

@@ -29,7 +29,7 @@ from typing import Callable, Iterable, TextIO
 
 import numpy as np
 
-from .reader import BagReader, MissingTopicError, UndecodableTypeError
+from .reader import BagError, BagReader, MissingTopicError, UndecodableTypeError
 from .schema import DefinitionSource
 from .writer import BagWriter, WriterOptions
 
@@ -320,6 +320,31 @@ def resolve_configuration(reader: BagReader, params=None, config=None,
     return rec_params, rec_config, source
 
 
+class OutputRefusedError(BagError):
+    """``--output`` names the input bag, a recording, or a file that is not an analysis output."""
+
+
+def check_output_replaceable(bag: str | Path, output: str | Path) -> None:
+    """Refuse an ``output`` that the analysis must not replace: the input bag itself, or an
+    existing file or directory that is not an earlier analysis output (a bag whose topics are
+    all ``OUTPUT_TOPICS``): re-runs replace their own derived data, never a recording."""
+    out, src = Path(output), Path(bag)
+    if out.exists() and src.exists() and out.resolve() == src.resolve():
+        raise OutputRefusedError(f"--output {str(output)!r} is the input bag; name another file")
+    if not out.exists():
+        return
+    try:
+        topics = set(BagReader(out).topics)
+    except BagError as exc:
+        raise OutputRefusedError(f"--output {str(output)!r} exists and is not an analysis output "
+                                 f"({exc}); it was left untouched") from None
+    ours = {t for t, _ in OUTPUT_TOPICS.values()}
+    if not topics <= ours:
+        raise OutputRefusedError(
+            f"--output {str(output)!r} holds a recording (topics {sorted(topics - ours)}); it was "
+            "left untouched: the analysis replaces only its own outputs")
+
+
 def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topic: str | None = None,
                 params=None, config=None, pipeline=None, progress: bool = True,
                 definitions: DefinitionSource | None = None,
@@ -336,6 +361,8 @@ def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topi
     a bag without a heave topic or a heave message that does not decode; a truncated bag is
     analysed up to the cut (``summary.truncated``; a warning through ``on_warning``).
     """
+    if output is not None:
+        check_output_replaceable(bag, output)
     reader = BagReader(bag, on_warning=on_warning)
     topic = find_heave_topic(reader, heave_topic)
     decode = reader.decoder(topic)
