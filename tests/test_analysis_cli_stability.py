@@ -108,3 +108,23 @@ def test_maps_computes_the_fd_cells_in_the_worker_processes_asked_for(tmp_path):
     grid = GridMap.load(json.loads(proc.stdout)["maps"]["floquet_a1_13500"])
     assert grid.metadata["fd_cells"] == 2 and grid.metadata["fd_workers"] == 2
     assert grid.variables["fd_cell"][:2, 2].tolist() == [1, 1]
+
+
+@pytest.mark.parametrize("args, message", [
+    (("damagemaps", "--hs-range", "0", "8"), "--hs-range"),
+    (("damagemaps", "--horizon", "100"), "--horizon must exceed the spin-up"),
+    (("damagemaps", "--img-dir", "/proc/img"), "--img-dir"),
+    (("nlmaps", "--max-duration", "0"), "--max-duration must be > 0"),
+    (("nlmaps", "--max-duration", "10"), "shorter than one window"),
+    (("nlmaps", "--img-dir", "/proc/img"), "--img-dir"),
+])
+def test_map_options_are_refused_before_any_map_is_computed(tmp_path, args, message):
+    """A wrong option of the second map must not cost the first one's minutes nor replace it."""
+    small = {"damagemaps": ("--n-omega", "2", "--n-amplitude", "2", "--segments", "20",
+                            "--settle", "30", "--count", "30", "--n-hs", "2", "--n-tp", "2"),
+             "nlmaps": ("--n-omega", "2", "--n-amplitude", "2", "--segments", "20", "--a1", "13500")}
+    proc = run_analysis(*args, *small[args[0]], "--out-dir", str(tmp_path / "maps"))
+    assert proc.returncode == 2, proc.stderr
+    last = proc.stderr.strip().splitlines()[-1]
+    assert "error:" in last and message in last
+    assert not list(tmp_path.rglob("*.nc"))

@@ -25,9 +25,11 @@ def add_parser(subparsers):
     p.add_argument("--tension-model", choices=("inextensible", "extensible"), default="extensible",
                    help="tension model (default extensible: the monitor's shipped riser)")
     p.add_argument("--segments", type=int, default=200, help="finite-difference segments S (default 200)")
-    p.add_argument("--omega-range", type=float, nargs=2, default=(0.2, 2.2), metavar=("MIN", "MAX"))
+    p.add_argument("--omega-range", type=float, nargs=2, default=(0.2, 2.2), metavar=("MIN", "MAX"),
+                   help="harmonic: heave frequency range [rad/s] (default 0.2 2.2)")
     p.add_argument("--n-omega", type=int, default=9, help="frequency points (default 9)")
-    p.add_argument("--amplitude-range", type=float, nargs=2, default=(0.5, 5.0), metavar=("MIN", "MAX"))
+    p.add_argument("--amplitude-range", type=float, nargs=2, default=(0.5, 5.0), metavar=("MIN", "MAX"),
+                   help="harmonic: heave amplitude range [m] (default 0.5 5)")
     p.add_argument("--n-amplitude", type=int, default=7, help="amplitude points (default 7)")
     p.add_argument("--settle", type=float, default=900.0, help="harmonic: run before counting [s] (default 900)")
     p.add_argument("--count", type=float, default=900.0, help="harmonic: counting span [s] (default 900)")
@@ -38,7 +40,7 @@ def add_parser(subparsers):
                    help="peak period range [s] (default 5 20)")
     p.add_argument("--n-tp", type=int, default=5, help="Tp points (default 5)")
     p.add_argument("--realizations", type=int, default=3, help="random realizations R per cell (default 3)")
-    p.add_argument("--horizon", type=float, default=1200.0, help="horizon per realization [s] (default 1200)")
+    p.add_argument("--horizon", type=float, default=1200.0, help="horizon per realization [s], more than the 300-s spin-up (default 1200)")
     p.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
     p.add_argument("--sn-curve", default="D-cp", help="DNV-RP-C203 curve (default D-cp)")
     p.add_argument("--scf", type=float, default=1.0, help="stress concentration factor (default 1)")
@@ -74,19 +76,25 @@ def run(parser, args) -> int:
     params = common.params_from_args(parser, args, tension_model=args.tension_model)
     out_dir = Path(args.out_dir) if args.out_dir else dm.MAP_DIR
     written, plots = {}, []
-    if args.only in (None, "harmonic"):
+    harmonic, sea = args.only in (None, "harmonic"), args.only in (None, "sea")
+    # every option is checked before any map is computed (the harmonic map takes ~10 min)
+    if harmonic:
         om = _axis(parser, "omega-range", args.omega_range, args.n_omega, 1e-6)
         am = _axis(parser, "amplitude-range", args.amplitude_range, args.n_amplitude, 0.0)
+    if sea:
+        hs = _axis(parser, "hs-range", args.hs_range, args.n_hs, 1e-6)
+        tp = _axis(parser, "tp-range", args.tp_range, args.n_tp, 1e-6)
+        if args.horizon <= config.spin_up_s:
+            parser.error(f"--horizon must exceed the spin-up of {config.spin_up_s:g} s")
+    common.ensure_dir(parser, "--img-dir", None if args.no_plots else args.img_dir)
+    common.ensure_dir(parser, "--out-dir", args.out_dir)
+    if harmonic:
         grid = dm.harmonic_damage_map(params, om, am, config, workers=args.workers)
         path = grid.save(out_dir / dm.default_map_path("damage_rate", params, args.segments).name)
         written["harmonic"] = str(path)
         if not args.no_plots:
             plots.append(str(dm.plot_damage_map(grid, Path(args.img_dir) / f"fatigue_damage_rate_{params.tension_model}.png")))
-    if args.only in (None, "sea"):
-        hs = _axis(parser, "hs-range", args.hs_range, args.n_hs, 1e-6)
-        tp = _axis(parser, "tp-range", args.tp_range, args.n_tp, 1e-6)
-        if args.horizon <= config.spin_up_s:
-            parser.error(f"--horizon must exceed the spin-up of {config.spin_up_s:g} s")
+    if sea:
         grid = dm.sea_damage_map(params, hs, tp, realizations=args.realizations, horizon_s=args.horizon,
                                  config=config, seed=args.seed, workers=args.workers)
         path = grid.save(out_dir / dm.default_map_path("sea_damage_rate", params, args.segments).name)

@@ -65,7 +65,7 @@ def run(parser, args) -> int:
     if not args.no_plots:
         try:
             pngs = plot_all(out_dir, args.img_dir or _default_img_dir())
-        except FileNotFoundError as exc:
+        except (FileNotFoundError, ValueError) as exc:    # no map, not a map, another riser's
             print(f"analysis maps: cannot plot: {exc}", file=sys.stderr)
             return 1
     common.emit({"maps": {k: str(v) for k, v in written.items()}, "plots": [str(p) for p in pngs]},

@@ -22,8 +22,10 @@ def add_parser(subparsers):
     p.add_argument("--segments", type=int, default=400, help="finite-difference segments S (default 400)")
     p.add_argument("--n-omega", type=int, default=22, help="frequency points over 0.1-2.2 rad/s (default 22)")
     p.add_argument("--n-amplitude", type=int, default=21, help="amplitude points over 0-5 m (default 21)")
-    p.add_argument("--omega-range", type=float, nargs=2, default=(0.1, 2.2), metavar=("MIN", "MAX"))
-    p.add_argument("--amplitude-range", type=float, nargs=2, default=(0.0, 5.0), metavar=("MIN", "MAX"))
+    p.add_argument("--omega-range", type=float, nargs=2, default=(0.1, 2.2), metavar=("MIN", "MAX"),
+                   help="heave frequency range [rad/s] (default 0.1 2.2)")
+    p.add_argument("--amplitude-range", type=float, nargs=2, default=(0.0, 5.0), metavar=("MIN", "MAX"),
+                   help="heave amplitude range [m] (default 0 5)")
     p.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
     p.add_argument("--scheme", default=DEFAULT_SCHEME, choices=PUBLIC_SCHEMES,
                    help="finite-difference scheme (docs/physics-nonlinear.md section 3b; default "
@@ -53,6 +55,9 @@ def run(parser, args) -> int:
         parser.error("--omega-range needs 0 < MIN < MAX")
     if args.amplitude_range[0] < 0 or args.amplitude_range[1] <= args.amplitude_range[0]:
         parser.error("--amplitude-range needs 0 <= MIN < MAX")
+    if args.max_duration is not None and not args.max_duration > 0:   # 0 is not "the default"
+        parser.error(f"--max-duration must be > 0 s, got {args.max_duration:g}")
+    common.ensure_dir(parser, "--img-dir", None if args.no_plots else args.img_dir)
     a1s = args.a1 or list(PAPER_A1)
     om = np.round(np.linspace(*args.omega_range, args.n_omega), 10)
     am = np.round(np.linspace(*args.amplitude_range, args.n_amplitude), 10)
@@ -67,9 +72,13 @@ def run(parser, args) -> int:
             maps[a1] = em.load_equilibrium_map(params, path)
         else:
             t = time.perf_counter()
-            g = em.equilibrium_map(params, om, am, segments=args.segments, workers=args.workers,
-                                   progress=True, scheme=args.scheme,
-                                   max_duration_s=args.max_duration or DEFAULT_MAX_DURATION_S)
+            try:
+                g = em.equilibrium_map(params, om, am, segments=args.segments, workers=args.workers,
+                                       progress=True, scheme=args.scheme,
+                                       max_duration_s=(DEFAULT_MAX_DURATION_S if args.max_duration is None
+                                                       else args.max_duration))
+            except ValueError as exc:          # settings the settling rule refuses (before any cell)
+                parser.error(str(exc))
             g.save(path)
             print(f"nlmaps: A1={a1:g}: {path} ({time.perf_counter() - t:.0f} s)", file=sys.stderr)
             maps[a1] = g

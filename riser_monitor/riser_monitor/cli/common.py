@@ -4,7 +4,9 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -77,3 +79,16 @@ def emit(result: dict, as_json: bool, text: str | None = None) -> None:
         if text is None:
             text = "\n".join(f"{k}: {v}" for k, v in _jsonable(result).items())
         print(text)
+
+
+def ensure_dir(parser: argparse.ArgumentParser, option: str, path) -> None:
+    """Create the output directory ``path`` of ``option`` now (None: not used), or stop with
+    one line before any work if it cannot be made (read-only or system places)."""
+    if path is None:
+        return
+    try:
+        Path(path).mkdir(parents=True, exist_ok=True)
+        if not os.access(path, os.W_OK):
+            raise PermissionError(f"{str(path)!r} is not writable")
+    except OSError as exc:
+        parser.error(f"{option} {str(path)!r}: cannot write there ({exc})")
