@@ -91,13 +91,19 @@ def test_an_estimator_window_too_short_for_the_lowest_frequency_of_interest_is_r
 
 def test_the_effective_configuration_round_trips_through_its_record():
     params = RiserParams(a1=27000.0, tension_model="extensible")
-    config = MonitorConfig(segments=200, heave_point="harmonic",
+    config = MonitorConfig(segments=200, heave_point="harmonic", scheme="verlet",
                            estimator=HeaveEstimatorConfig(window_s=300.0),
                            alarm=AlarmPolicy(fall_updates=3))
     record = effective_configuration(params, config, maps={"floquet": {"name": "x.nc"}})
     import json
     back = configuration_from_record(json.loads(json.dumps(record)))
     assert back == (params, config)
+    assert record["monitor"]["scheme"] == "verlet"     # an offline replay runs what ran live
+    from riser_monitor.monitor.chain import SimulatorStage
+    assert SimulatorStage(params, dataclasses.replace(back[1], fatigue=dataclasses.replace(
+        back[1].fatigue, enabled=False))).sim.scheme == "verlet"
+    with pytest.raises(ValueError, match="scheme"):
+        MonitorConfig(scheme="graded")                   # the fatigue stage needs a uniform grid
     record["monitor"]["segmnts"] = 3
     with pytest.raises(ValueError, match="segmnts: no such setting"):
         configuration_from_record(record)

@@ -116,6 +116,7 @@
     sea_response.connect_timeout_s: 5.0      # [s] Dask scheduler
     # simulator
     segments: 400
+    scheme: verlet4                          # verlet4 (the maps') | verlet (the paper's second order)
     stations: 101
     state_period_s: 0.5                      # [s] data time between RiserState (2 per second)
     initial_amplitude: 1.0e-5                # seed 0.02 m (eq. 20 with a small eta_hat)

@@ -340,7 +340,7 @@ class SimulatorStage:
 
         self.params = params
         self.config = config
-        self.sim = RiserSimulator(params, segments=config.segments,
+        self.sim = RiserSimulator(params, segments=config.segments, scheme=config.scheme,
                                   initial_amplitude=config.initial_amplitude,
                                   initial_shape=config.initial_shape)
         S = self.sim.segments

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 from ..physics.model.params import RiserParams
 from ..physics.nonlinear.imperfection import DEFAULT_INITIAL_SHAPE, parse_initial_shape
+from ..physics.nonlinear.scheme_names import DEFAULT_SCHEME, MONITOR_SCHEMES
 from ..settings import as_plain_dict, from_plain_dict, nested, setting, validate_fields
 from .alarm_logic import AlarmPolicy
 from .fatigue import FatigueConfig
@@ -75,6 +76,10 @@ class MonitorConfig:
     segments: int = setting(400, unit="-", integer=True, minimum=8, maximum=4000,
                             node="simulator",
                             description="finite-difference segments S (paper section 4.1)")
+    scheme: str = setting(DEFAULT_SCHEME, unit="", choices=MONITOR_SCHEMES, node="simulator",
+                          description="finite-difference scheme: verlet4 (fourth-order "
+                          "differences, the maps'), verlet (the paper's second order; "
+                          "docs/physics-nonlinear.md section 3)")
     initial_amplitude: float = setting(1.0e-5, unit="-", minimum=0.0, exclusive_minimum=True,
                                        node="simulator",
                                        description="eta_hat of eq. (20): seed w = eta_hat L "

@@ -10,3 +10,6 @@ in time (``fourth_order.py``; issue 12, docs/physics-nonlinear.md sections 3b an
 DEFAULT_SCHEME = "verlet4"
 #: The schemes a user picks from (the ``*_python`` / ``*_reference`` kernels are for the tests).
 PUBLIC_SCHEMES = ("verlet4", "verlet", "graded", "implicit")
+#: The schemes the monitoring chain runs (``MonitorConfig.scheme``): the uniform-grid ones, whose
+#: curvature stencils the fatigue stage reads; the graded grid's are not.
+MONITOR_SCHEMES = ("verlet4", "verlet")
