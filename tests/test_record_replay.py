@@ -360,6 +360,62 @@ def test_truncated_bag_replays_up_to_the_cut_with_a_warning(ros, tmp_path):
     assert [m.point.z for m in got] == [_heave_msg(i).point.z for i in range(len(expected))]
 
 
+def test_a_damaged_chunk_is_one_error_line_offline_and_a_failed_exit_live(ros, tmp_path, capsys):
+    """The index is whole, a chunk in the middle does not decompress: offline, one line and exit
+    2; the live replay publishes up to it, says why it stopped and exits 1 (not 0)."""
+    from rclpy.serialization import serialize_message
+
+    from riser_monitor.bag.writer import WriterOptions
+    from riser_monitor.nodes import replay
+    bag = tmp_path / "damaged.mcap"
+    with BagWriter(bag, WriterOptions(chunk_size_bytes=4000, flush_period_s=0)) as w:
+        w.add_topic("/platform/heave", "geometry_msgs/msg/PointStamped")
+        for i in range(2000):
+            w.write("/platform/heave", serialize_message(_heave_msg(i)), log_time_ns=1_000 + i * 20_000_000)
+    from mcap.reader import make_reader
+    with open(bag, "rb") as fh:
+        chunks = make_reader(fh).get_summary().chunk_indexes
+    ci = chunks[len(chunks) // 2]
+    data = bytearray(bag.read_bytes())
+    mid = ci.chunk_start_offset + ci.chunk_length // 2
+    data[mid:mid + 32] = bytes(b ^ 0xFF for b in data[mid:mid + 32])   # inside a compressed chunk
+    bag.write_bytes(bytes(data))
+    with pytest.raises(SystemExit) as exc:
+        replay.main(["--offline", "--no-progress", str(bag)])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "is corrupt after" in err[0]
+    assert replay.main([str(bag), "--rate", "1000", "--delay", "0"]) == 1
+    from rclpy.parameter import Parameter
+    with pytest.raises(ValueError, match="skips the whole bag"):       # nothing would be played
+        replay.ReplayNode(context=ros.context, parameter_overrides=[
+            Parameter("bag", value=str(bag)), Parameter("start_offset_s", value=99999.0)])
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["--offline", "BAG", "--rate", "3"], "--rate: ROS replay options, not for --offline"),
+    (["BAG", "--output", "x.mcap"], "--output: offline analysis options, they need --offline"),
+    (["BAG", "--start-offset", "nan"], "--start-offset must be >= 0 and finite"),
+])
+def test_replay_options_of_the_other_mode_or_out_of_range_are_refused(argv, words, capsys):
+    from riser_monitor.nodes import replay
+    bag = str(BAGS / "stable.mcap")
+    with pytest.raises(SystemExit) as exc:
+        replay.main([bag if a == "BAG" else a for a in argv])
+    assert exc.value.code == 2 and words in capsys.readouterr().err
+
+
+def test_ros_parameters_of_the_replay_are_not_overridden_by_the_command_line_defaults(tmp_path):
+    """`replay BAG --ros-args -p rate:=1000.0` plays at 1000 (the CLI's defaults no longer win)."""
+    env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    proc = subprocess.run([sys.executable, "-m", "riser_monitor.nodes.replay", str(BAGS / "stable.mcap"),
+                           "--ros-args", "-p", "rate:=1000.0", "-p", "start_delay_s:=0.0",
+                           "-p", "start_offset_s:=200.0"],
+                          capture_output=True, text=True, timeout=120, env=env, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr
+    assert "at rate 1000" in proc.stderr and "replay finished" in proc.stderr
+
+
 # ------------------------------------------------------------------ sample bags, live nodes
 BAGS = ROOT / "bags"
 _MANIFEST = (json.loads((BAGS / "manifest.json").read_text())

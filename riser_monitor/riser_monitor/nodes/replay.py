@@ -29,6 +29,7 @@ warning.
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import threading
 import time
@@ -104,8 +105,12 @@ def _make_node_class():
             require_heave = bool(p("require_heave", True, "refuse a bag without a heave topic"))
             if not self.bag:
                 raise ValueError("parameter 'bag' is empty: give the bag to play")
-            if not self.rate > 0:
-                raise ValueError(f"parameter 'rate' must be > 0, got {self.rate}")
+            if not 0 < self.rate < math.inf:
+                raise ValueError(f"parameter 'rate' must be > 0 and finite, got {self.rate}")
+            for name in ("start_offset_s", "start_delay_s"):
+                if not 0 <= getattr(self, name) < math.inf:
+                    raise ValueError(f"parameter {name!r} must be >= 0 and finite, "
+                                     f"got {getattr(self, name)}")
             if not self.clock_rate_hz > 0:
                 raise ValueError(f"parameter 'clock_rate_hz' must be > 0, got {self.clock_rate_hz}")
             self.reader = BagReader(self.bag, on_warning=lambda w: self.get_logger().warning(w))
@@ -114,6 +119,9 @@ def _make_node_class():
             if require_heave and not heave:
                 raise BagError(f"{self.bag!r} has no heave topic (.../{HEAVE_TOPIC_SUFFIX}, "
                                f"{HEAVE_TYPE}); it has {sorted(self.reader.topics)}")
+            if self.start_offset_s > 0 and self.start_offset_s >= self.reader.duration_s:
+                raise ValueError(f"parameter 'start_offset_s' ({self.start_offset_s:g} s) skips the "
+                                 f"whole bag ({self.reader.duration_s:.1f} s)")
             selected = topics or sorted(self.reader.topics)
             self.publishers_ = {}
             for topic in selected:
@@ -128,6 +136,7 @@ def _make_node_class():
             self._Clock = Clock
             self.published = 0
             self.loops_done = 0
+            self.failure = ""                   # why playing stopped early ("" = it did not)
             self.done = threading.Event()
             self._stop = threading.Event()
             self._thread = threading.Thread(target=self._play, name="replay", daemon=True)
@@ -154,6 +163,7 @@ def _make_node_class():
                 t0_ns = start_ns + int(self.start_offset_s * 1e9)
                 period = 1.0 / self.clock_rate_hz
                 while not self._stop.is_set():
+                    published_before = self.published
                     wall0 = time.monotonic()
                     next_clock = wall0
                     self._publish_clock(t0_ns)
@@ -178,8 +188,13 @@ def _make_node_class():
                     self.loops_done += 1
                     if not self.loop:
                         break
+                    if self.published == published_before:     # would spin, publishing nothing
+                        self.failure = "a whole pass of the bag published no message"
+                        self.get_logger().error(f"replay stopped: {self.failure}")
+                        break
             except Exception as exc:  # report, never kill the executor's process silently
-                self.get_logger().error(f"replay stopped: {type(exc).__name__}: {exc}")
+                self.failure = f"{type(exc).__name__}: {exc}"
+                self.get_logger().error(f"replay stopped: {self.failure}")
             finally:
                 self.done.set()
 
@@ -211,13 +226,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--offline", action="store_true",
                    help="run the monitor pipeline on the heave topic without ROS, as fast as possible")
     g = p.add_argument_group("ROS replay")
-    g.add_argument("--rate", type=float, default=1.0, help="speed factor (default 1)")
-    g.add_argument("--start-offset", type=float, default=0.0, metavar="S", help="skip S s of bag time")
-    g.add_argument("--loop", action="store_true", help="start over at the end")
+    g.add_argument("--rate", type=float, default=None, help="speed factor (default 1)")
+    g.add_argument("--start-offset", type=float, default=None, metavar="S",
+                   help="skip S s of bag time (default 0)")
+    g.add_argument("--loop", action="store_true", default=None, help="start over at the end")
     g.add_argument("--clock", nargs="?", type=float, const=40.0, default=None, metavar="HZ",
                    help="publish bag time on /clock at HZ (default 40) for use_sim_time")
     g.add_argument("--topics", nargs="+", default=[], metavar="T", help="play only these topics")
-    g.add_argument("--delay", type=float, default=0.5, metavar="S",
+    g.add_argument("--delay", type=float, default=None, metavar="S",
                    help="wait S s before the first message (discovery), default 0.5")
     o = p.add_argument_group("offline analysis")
     o.add_argument("--output", metavar="OUT", help="write the pipeline outputs to this bag (.mcap or directory)")
@@ -234,6 +250,7 @@ def build_parser() -> argparse.ArgumentParser:
 def run_offline(parser: argparse.ArgumentParser, args) -> int:
     from riser_monitor.bag.offline import analyze_bag
     from riser_monitor.cli.common import emit, overrides_from_args
+    from riser_monitor.monitor.fatigue_store import FatigueStoreError
 
     overrides = overrides_from_args(parser, args)
     warnings: list[str] = []
@@ -244,7 +261,7 @@ def run_offline(parser: argparse.ArgumentParser, args) -> int:
                               progress=not args.no_progress,
                               on_warning=lambda w: (warnings.append(w),
                                                     print(f"replay: warning: {w}", file=sys.stderr)))
-    except (BagError, ValueError) as exc:
+    except (BagError, ValueError, OSError, FatigueStoreError) as exc:
         parser.exit(2, f"replay: error: {exc}\n")
     print(f"replay: configuration {summary.configuration_source}", file=sys.stderr)
     result = summary.as_dict()
@@ -258,10 +275,11 @@ def run_ros(parser: argparse.ArgumentParser, args, ros_args) -> int:
     from rclpy.executors import ExternalShutdownException
     from rclpy.parameter import Parameter
 
-    overrides = [Parameter("rate", value=float(args.rate)),
-                 Parameter("start_offset_s", value=float(args.start_offset)),
-                 Parameter("loop", value=bool(args.loop)),
-                 Parameter("start_delay_s", value=float(args.delay))]
+    # only the options given: the rest stay what --ros-args -p (or the defaults) set
+    given = {"rate": args.rate, "start_offset_s": args.start_offset, "loop": args.loop,
+             "start_delay_s": args.delay}
+    overrides = [Parameter(name, value=(bool(v) if name == "loop" else float(v)))
+                 for name, v in given.items() if v is not None]
     if args.bag:
         overrides.append(Parameter("bag", value=args.bag))
     if args.clock is not None:
@@ -280,6 +298,8 @@ def run_ros(parser: argparse.ArgumentParser, args, ros_args) -> int:
         while rclpy.ok() and not node.done.is_set():
             rclpy.spin_once(node, timeout_sec=0.1)
         node.get_logger().info(f"replay finished: {node.published} messages published")
+        if node.failure:
+            return 1
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
@@ -297,14 +317,30 @@ def main(argv=None) -> int:
         argv, ros_args = argv[:i], argv[i:]
     parser = build_parser()
     args = parser.parse_args(argv)
+    ros_only = {"--rate": args.rate, "--start-offset": args.start_offset, "--loop": args.loop,
+                "--delay": args.delay, "--clock": args.clock, "--topics": args.topics or None}
+    offline_only = {"--output": args.output, "--heave-topic": args.heave_topic,
+                    "--no-progress": args.no_progress or None,
+                    "--ignore-recorded-config": args.ignore_recorded_config or None,
+                    "--param": args.param or None, "--json": args.json or None}
     if args.offline:
         if not args.bag:
             parser.error("--offline needs a bag")
+        wrong = [k for k, v in ros_only.items() if v is not None]
+        if wrong:
+            parser.error(f"{', '.join(wrong)}: ROS replay options, not for --offline")
         return run_offline(parser, args)
+    wrong = [k for k, v in offline_only.items() if v is not None]
+    if wrong:
+        parser.error(f"{', '.join(wrong)}: offline analysis options, they need --offline")
     if not args.bag and "bag:=" not in " ".join(ros_args):
         parser.error("give a bag (positional) or --ros-args -p bag:=PATH")
-    if args.rate <= 0:
-        parser.error(f"--rate must be > 0, got {args.rate}")
+    if args.rate is not None and not 0 < args.rate < math.inf:
+        parser.error(f"--rate must be > 0 and finite, got {args.rate}")
+    for name in ("start_offset", "delay"):
+        v = getattr(args, name)
+        if v is not None and not 0 <= v < math.inf:
+            parser.error(f"--{name.replace('_', '-')} must be >= 0 and finite, got {v}")
     return run_ros(parser, args, ["replay"] + ros_args)
 
 
