@@ -59,10 +59,35 @@ def test_heave_file_runs_a_measured_record(tmp_path, capsys):
     assert out["max_deflection_m"] == pytest.approx(harmonic["max_deflection_m"], rel=0.1)
 
 
+def test_a_record_too_short_for_the_start_up_to_die_away_has_no_regime(tmp_path, capsys):
+    """200 s of zero heave: the maxima are the decaying seed of eq. (20), not a resonance."""
+    f = tmp_path / "calm.csv"
+    t = np.arange(0.0, 200.0, 0.5)
+    np.savetxt(f, np.c_[t, np.zeros_like(t)], delimiter=",", header="time_s,heave_m", comments="")
+    assert analysis.main(["simulate", "--heave-file", str(f), "--segments", "100", "--json"]) == 0
+    cap = capsys.readouterr()
+    out = json.loads(cap.out)
+    assert out["transient_decaying"] is True and out["regime"] == "unknown"
+    assert "still decaying" in cap.err
+
+
 def test_extensible_tension_model_is_selectable(capsys):
     out = run_json(capsys, "--omega", "1.6", "--amplitude", "3.0", "--segments", "100",
                    "--tension-model", "extensible", "--duration", "130")
     assert out["tension_model"] == "extensible"
+
+
+@pytest.mark.parametrize("text, message", [
+    ("time_s,heave_m\n0,0\nfoo,bar\n1,0.1\n2,0.2\n3,0.3\n", "row(s) [3] hold no number"),
+    ("time_s;heave_m\n0;0\n1;0.1\n2;0.2\n3;0.3\n", "need comma-separated"),
+])
+def test_a_heave_file_with_text_rows_or_another_separator_is_refused_not_thinned(tmp_path, text, message):
+    f = tmp_path / "heave.csv"
+    f.write_text(text)
+    env = dict(os.environ, PYTHONPATH=str(REPO / "riser_monitor"))
+    p = subprocess.run([sys.executable, "-m", "riser_monitor.cli.analysis", "simulate", "--heave-file",
+                        str(f)], capture_output=True, text=True, env=env, timeout=60)
+    assert p.returncode == 2 and message in p.stderr.strip().splitlines()[-1]
 
 
 @pytest.mark.parametrize("argv, message", [

@@ -6,13 +6,17 @@ detection (``physics.equilibrium``); ``--duration`` caps the simulated time.
 Measured heave (``--heave-file`` CSV with columns time_s, heave_m, heave positive up): the
 record is played through the simulator from the initial condition of eq. (20); maxima are
 taken after ``--spin-up`` seconds (default: 300 s, or the first half of a shorter record) so
-that the 20 m initial deflection does not count.  The regime uses the same criteria; the
+that the 20 m initial deflection does not count; where that deflection is still decaying
+steadily at the end (each quarter of the window lower than the one before, the last below half
+the first) the regime is ``unknown`` with a warning (``transient_decaying``).  The regime uses
+the same criteria; the
 frozen-tension buckling check takes the record's largest excursion from its mean as the
 amplitude (the most unfavourable instant) and its spectral-peak frequency.
 """
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -36,7 +40,8 @@ def add_parser(subparsers):
                    help="harmonic: max simulated time [s] (settling stops earlier); "
                         "heave file: simulate only the first DURATION s of the record")
     p.add_argument("--heave-file", default=None, help="CSV of time_s, heave_m (header optional)")
-    p.add_argument("--spin-up", type=float, default=None, help="heave file: seconds ignored for the maxima")
+    p.add_argument("--spin-up", type=float, default=None,
+                   help="heave file: seconds ignored for the maxima [s] (default 300, or half a shorter record)")
     p.add_argument("--tension-model", choices=("inextensible", "extensible"), default=None,
                    help="dynamic tension model (default inextensible, the paper's)")
     p.set_defaults(func=run, _parser=p)
@@ -48,12 +53,20 @@ def _read_heave(parser, path: str):
     if not f.is_file():
         parser.error(f"--heave-file: no such file {path}")
     try:
-        raw = np.genfromtxt(f, delimiter=",", comments="#", dtype=float, invalid_raise=True)
+        raw = np.genfromtxt(f, delimiter=",", comments="#", dtype=float, invalid_raise=True, ndmin=2)
     except Exception as exc:  # malformed numbers
         parser.error(f"--heave-file {path}: cannot read CSV ({exc})")
     raw = np.atleast_2d(raw)
-    raw = raw[~np.all(np.isnan(raw), axis=1)]       # header line
-    if raw.ndim != 2 or raw.shape[1] < 2 or raw.shape[0] < 3:
+    if raw.shape[1] < 2:
+        parser.error(f"--heave-file {path}: need comma-separated 'time_s, heave_m' columns "
+                     f"(found {raw.shape[1]} column per row)")
+    text_rows = np.nonzero(np.all(np.isnan(raw), axis=1))[0]
+    if text_rows.size and (text_rows[0] != 0 or text_rows.size > 1):    # only a header line
+        bad = [int(r) + 1 for r in text_rows if r != 0][:5]
+        parser.error(f"--heave-file {path}: row(s) {bad} hold no number (only the first row may be a "
+                     "header); nothing is dropped silently")
+    raw = raw[text_rows.size:]
+    if raw.shape[0] < 3:
         parser.error(f"--heave-file {path}: need at least 3 rows of 'time_s, heave_m'")
     t, h = raw[:, 0], raw[:, 1]
     if not (np.all(np.isfinite(t)) and np.all(np.isfinite(h))):
@@ -111,6 +124,7 @@ def _run(parser, args, params) -> int:
             parser.error("--duration leaves fewer than 3 heave samples")
     from riser_monitor.physics.nonlinear.classify import buckling_check, classify_regime, silent_fraction
     from riser_monitor.physics.nonlinear.equilibrium import dominant_frequency
+    from riser_monitor.physics.model.regime import Regime
     from riser_monitor.physics.nonlinear.fdm import RiserSimulator
 
     sim = RiserSimulator(params, args.segments, scheme=args.scheme)
@@ -148,6 +162,17 @@ def _run(parser, args, params) -> int:
                              compression_at_sea_bed=bc.compression_at_sea_bed,
                              statically_unstable_at_set_down=bc.statically_unstable_at_set_down,
                              silent_fraction_09=sf, compression_zone_work_share=share)
+    # a record too short for the start-up deflection to die away: its maxima are the transient's,
+    # and the criteria above would call the decaying seed a resonance (200 s of zero heave did)
+    quarters = np.array_split(np.abs(rec["deflection_m"]).max(axis=1), 4)
+    q = np.array([float(c.max()) if c.size else 0.0 for c in quarters])
+    decaying = bool(not decayed and np.all(np.diff(q) < 0) and q[-1] < 0.5 * q[0])
+    if decaying:
+        regime = Regime.UNKNOWN
+        print(f"analysis simulate: warning: the start-up deflection is still decaying at the end of "
+              f"the record ({q[0]:.3g} m in the first quarter after the spin-up, {q[-1]:.3g} m in "
+              "the last): the regime is not determined; give a longer record or --spin-up",
+              file=sys.stderr)
     i_w = int(np.argmax(sim.peak_deflection_profile_m))
     out = {
         "heave": "file", "heave_file": str(args.heave_file), "record_s": total, "spin_up_s": spin,
@@ -160,7 +185,7 @@ def _run(parser, args, params) -> int:
         "heave_peak_frequency_rad_s": om_h, "heave_max_excursion_m": a_eq,
         "regime": regime.label, "regime_code": int(regime),
         "validity_exceeded": sim.validity_exceeded, "silent_fraction_09": sf,
-        "compression_zone_work_share": share,
+        "compression_zone_work_share": share, "transient_decaying": decaying,
     }
     common.emit(out, args.json)
     return 0
