@@ -185,6 +185,22 @@ def test_recorder_process_finishes_on_sigterm_and_keeps_flushed_chunks_on_sigkil
         assert r.truncated and "truncated" in r.warnings[0]
 
 
+def test_a_split_into_a_single_file_is_refused_at_start_and_a_kept_file_is_named_right(ros, tmp_path):
+    """Options that can never record are refused (not retried every 5 s, recording nothing); a
+    recorder that keeps an existing file says where it records."""
+    from riser_monitor.nodes.record import RecorderNode
+    from rclpy.parameter import Parameter
+    with pytest.raises(ValueError, match="names a single .mcap file"):
+        RecorderNode(context=ros.context, parameter_overrides=[
+            Parameter("output", value=str(tmp_path / "r.mcap")), Parameter("split_size_mb", value=10.0)])
+    kept = tmp_path / "run1.mcap"
+    kept.write_bytes(b"an earlier recording")
+    rec = _recorder(ros, kept, topics=["platform/heave"])
+    assert rec.current_path == str(tmp_path / "run1_retry1.mcap") and rec.writer is not None
+    rec.close()
+    assert kept.read_bytes() == b"an earlier recording"
+
+
 def test_unwritable_output_is_reported_the_node_keeps_running_and_recording_resumes(ros, tmp_path):
     from rclpy.qos import qos_profile_sensor_data
     if not os.path.exists("/dev/full"):

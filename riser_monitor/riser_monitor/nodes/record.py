@@ -150,11 +150,16 @@ class RecorderNode(Node):
         self.errors_logged = 0            # I/O error episodes logged
         self.removed_empty: list = []     # empty retry files removed
         self._closed = False
+        if (self.options.split_size_bytes or self.options.split_duration_s) \
+                and Path(self.output).suffix == ".mcap":   # refused now, not retried forever
+            raise ValueError(f"split_size_mb / split_duration_s write a directory bag, but output "
+                             f"{self.output!r} names a single .mcap file: drop the suffix or the split")
+        self.current_path = self.output        # the bag written to now (a retry has its own name)
         self._open_writer()
         self.create_timer(discovery_period_s, self._discover)
         self.create_timer(max(0.05, min(flush_period_s, 1.0) / 2.0), self._periodic)
         self.get_logger().info(
-            f"recording {sorted(self.wanted)} to {self.output} "
+            f"recording {sorted(self.wanted)} to {self.current_path} "
             f"(chunks {chunk_size_kb} KiB / {flush_period_s:g} s, {compression})")
         self._discover()
 
@@ -173,6 +178,7 @@ class RecorderNode(Node):
             self.get_logger().warning(f"{path} exists and is kept; recording to the next free name")
             self._attempt += 1
             path = self._bag_path()
+        self.current_path = path
         try:
             self.writer = BagWriter(path, self.options, definitions=self.definitions)
             for topic, rec in list(self._subs.items()):
