@@ -69,6 +69,9 @@ def test_floquet_json_verdicts():
     ("maps", "--only", "nosuch"),
     ("maps", "--method", "modal"),          # would overwrite the shipped converged maps
     ("maps", "--workers", "0"),
+    ("modes", "--count", "100000"),          # a dense 4e5-square eigen-problem: refused, not a MemoryError
+    ("seamaps", "--connect-timeout", "-1"),
+    ("seamaps", "--connect-timeout", "nan"),
 ])
 def test_bad_arguments_exit_with_code_2_and_an_error_line(args):
     proc = run_analysis(*args)

@@ -12,13 +12,13 @@ def add_parser(subparsers):
     p = subparsers.add_parser("floquet", help="Floquet stability of the straight riser (eqs. 9-16)")
     common.add_common_arguments(p)
     add_tension_model_argument(p)
-    p.add_argument("--omega", type=finite_float, required=True, help="heave frequency Omega [rad/s]")
+    p.add_argument("--omega", type=finite_float, required=True, help="heave frequency Omega [rad/s], 0.01-50")
     p.add_argument("--amplitude", type=finite_float, required=True, help="heave amplitude a [m]")
     p.add_argument("--a1", type=finite_float, default=None, help="linear drag constant A1 [-]")
     p.add_argument("--modes", type=positive_int, default=None,
                    help="number of Galerkin modes N (default: the converged choice)")
     p.add_argument("--method", choices=("fast", "reference"), default="fast",
-                   help="fast (half-period RK8) or reference (solve_ivp DOP853 of eq. 9)")
+                   help="fast (half-period RK8, the default) or reference (solve_ivp DOP853 of eq. 9)")
     p.set_defaults(func=run, _parser=p)
     return p
 

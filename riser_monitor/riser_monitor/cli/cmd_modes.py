@@ -8,6 +8,10 @@ from riser_monitor.cli._stability_common import (add_tension_model_argument, che
                                                  positive_int)
 
 
+MAX_MODES = 1000        # modes a run may ask for
+MAX_BASIS = 8000        # sine-basis size (a dense 8000 x 8000 eigen-problem: ~0.5 GB, about a minute)
+
+
 def add_parser(subparsers):
     p = subparsers.add_parser("modes", help="natural frequencies of the straight riser (eq. 7)")
     common.add_common_arguments(p)
@@ -26,6 +30,9 @@ def run(parser, args) -> int:
 
     params = common.params_from_args(parser, args, tension_model=args.tension_model)
     checked_tension_model(parser, params)
+    if args.count > MAX_MODES or (args.basis_size or 0) > MAX_BASIS:
+        # the dense eigen-solve holds basis^2 numbers: 1e5 asked for 80 GB
+        parser.error(f"--count at most {MAX_MODES} and --basis-size at most {MAX_BASIS}")
     if args.basis_size is not None and args.basis_size < args.count:
         parser.error(f"--basis-size ({args.basis_size}) must be >= --count ({args.count})")
     modes = compute_modes(params, args.count, basis_size=args.basis_size)

@@ -10,6 +10,7 @@ missing cells are computed.  Results are the same for every scheduler and number
 """
 from __future__ import annotations
 
+import math
 import sys
 import time
 from pathlib import Path
@@ -94,6 +95,8 @@ def run(parser, args) -> int:
         parser.error("--realizations >= 1, --horizon > 0, --segments >= 4 and --seed >= 0 are needed")
     if args.workers is not None and args.workers < 1:
         parser.error("--workers must be >= 1")
+    if not 0 < args.connect_timeout < math.inf:
+        parser.error(f"--connect-timeout must be > 0 s and finite, got {args.connect_timeout}")
     a1s = args.a1 or [None]
     if args.out and len(args.out) != len(a1s):
         parser.error(f"give one --out per map ({len(a1s)} maps, {len(args.out)} --out)")
@@ -110,6 +113,8 @@ def run(parser, args) -> int:
         except ValueError as exc:
             parser.error(str(exc))
     paths = [Path(p) for p in args.out] if args.out else [sm.default_map_path(c) for c in configs]
+    for path in paths:          # before the first cell, not after it
+        common.ensure_dir(parser, "--out", path.parent)
     try:
         client, cluster = connect(args.scheduler, args.workers, args.connect_timeout)
     except ConnectionError as exc:

@@ -29,7 +29,7 @@ from riser_monitor.physics.nonlinear.scheme_names import DEFAULT_SCHEME, PUBLIC_
 def add_parser(subparsers):
     p = subparsers.add_parser("simulate", help="nonlinear time-domain simulation of one heave case")
     common.add_common_arguments(p)
-    p.add_argument("--omega", type=float, default=None, help="heave frequency Omega [rad/s]")
+    p.add_argument("--omega", type=float, default=None, help="heave frequency Omega [rad/s], (0, 50]")
     p.add_argument("--amplitude", type=float, default=None, help="heave amplitude a [m]")
     p.add_argument("--a1", type=float, default=None, help="linear drag constant A1 (default 13.5e3)")
     p.add_argument("--segments", type=int, default=400, help="finite-difference segments S (default 400)")
