@@ -128,8 +128,31 @@ def test_stopped_heave_turns_stale_and_recovers_after_fresh_updates():
     levels = []
     for t in (5.0, 6.0, 7.0):
         logic.on_estimate(estimate(t))
+        logic.on_stability(stability(t))
         levels.append(logic.update(t).level)
     assert levels == [AlarmLevel.STALE, AlarmLevel.STALE, AlarmLevel.OK]
+
+
+def test_a_silent_stability_stage_is_stale_not_its_last_verdict_repeated():
+    """Valid estimates keep coming, the stability node has stopped: after stale_after_s of them
+    the verdict is STALE (not the last OK forever); the simulated stress still raises CRITICAL."""
+    logic = AlarmLogic(AlarmPolicy(stale_after_s=3.0, stale_exit_updates=3), SIGMA_Y)
+    logic.on_estimate(estimate(0.0))
+    logic.on_stability(stability(0.0))
+    assert logic.update(0.0).level == AlarmLevel.OK
+    logic.on_estimate(estimate(1.0))             # one unanswered estimate: normally in flight
+    assert logic.update(1.0).level == AlarmLevel.OK
+    for t in (2.0, 3.0):
+        logic.on_estimate(estimate(t))
+        assert logic.update(t).level == AlarmLevel.OK
+    logic.on_estimate(estimate(4.0))
+    out = logic.update(4.0)
+    assert out.level == AlarmLevel.STALE and "the stability stage is silent" in out.reason
+    logic.on_state(state(4.0, stress=1.2 * SIGMA_Y))
+    for t in (5.0, 6.0, 7.0):                    # out of STALE after stale_exit_updates updates
+        logic.on_estimate(estimate(t))
+        out = logic.update(t)
+    assert out.level == AlarmLevel.CRITICAL and "no stability assessment for 7.0 s" in out.reason
 
 
 def test_simulated_stress_is_remembered_for_the_stress_memory_only():

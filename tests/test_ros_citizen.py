@@ -18,7 +18,7 @@ from rcl_interfaces.msg import ParameterType, ParameterValue  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 
 from riser_monitor.physics.model.params import RiserParams  # noqa: E402
-from riser_monitor.physics.model.regime import AlarmLevel  # noqa: E402
+from riser_monitor.physics.model.regime import AlarmLevel, Regime  # noqa: E402
 
 
 def P(name, value):
@@ -390,3 +390,64 @@ def test_a_node_refused_at_construction_leaves_no_trace_in_the_graph(ros, maps, 
         ros.spin_for(0.5)
         gone = ros.spin_until(lambda: name not in node_names(observer), 10.0)
         assert gone, (node_names(observer), str(refused.value))
+
+
+def test_shutting_down_an_active_alarm_leaves_a_stale_verdict_latched_not_the_last_ok(ros):
+    from riser_msgs.msg import RegimeAlarm
+
+    from riser_monitor.nodes._common import latched_qos
+    from riser_monitor.nodes.alarm import AlarmNode
+    node = ros.adopt(AlarmNode(context=ros.context, node_name="alarm_sd",
+                               parameter_overrides=[P("diagnostics_period_s", 600.0)]))
+    probe = ros.create_node("probe_sd")
+    lc = Lifecycle(ros, probe, "alarm_sd")
+    display = ros.collect(ros.create_node("display_sd"), RegimeAlarm, "riser/alarm", latched_qos())
+    assert lc.state() == "active" and ros.spin_until(lambda: display, timeout_s=5.0)
+    n_before = len(display)
+    assert lc.set("active_shutdown") and lc.state() == "finalized"
+    assert node.finalized and node._health().message == "finalized (shut down)"
+    # a display (the monitor node) keeps the last message it received: a STALE, not the old verdict
+    assert ros.spin_until(lambda: len(display) > n_before, timeout_s=5.0)
+    assert display[-1].level == AlarmLevel.STALE and "no verdict" in display[-1].reason
+
+
+def test_the_live_alarm_turns_stale_when_the_stability_node_falls_silent(ros):
+    """Valid estimates keep arriving, no assessment follows them: STALE within a few periods
+    (before, the last OK was repeated as long as the heave was fresh)."""
+    from riser_msgs.msg import HeaveEstimate as HeaveEstimateMsg
+    from riser_msgs.msg import RegimeAlarm
+
+    from riser_monitor.conversions import stability_to_msg
+    from riser_monitor.monitor.records import StabilityResult
+    from riser_monitor.nodes._common import latched_qos, reliable_qos
+    from riser_monitor.nodes.alarm import AlarmNode
+    ros.adopt(AlarmNode(context=ros.context, node_name="alarm_silent", parameter_overrides=[
+        P("diagnostics_period_s", 0.2), P("alarm.stale_after_s", 2.0)]))
+    src = ros.create_node("silent_src")
+    est_pub = src.create_publisher(HeaveEstimateMsg, "heave/estimate", reliable_qos())
+    from riser_msgs.msg import StabilityAssessment
+    st_pub = src.create_publisher(StabilityAssessment, "riser/stability", reliable_qos())
+    got = ros.collect(ros.create_node("silent_watch"), RegimeAlarm, "riser/alarm", latched_qos())
+    assert ros.spin_until(lambda: est_pub.get_subscription_count() >= 1
+                          and st_pub.get_subscription_count() >= 1, 10.0)
+
+    def assessment(t):
+        return stability_to_msg(StabilityResult(
+            stamp_s=t, amplitude_m=0.5, frequency_rad_s=1.0, max_multiplier=0.8,
+            growth_rate_per_s=-0.03, stable=True, amplitude_margin_m=1.0, critical_set_down_m=3.2,
+            static_margin_m=2.7, regime=Regime.STABLE))
+
+    t = 100.0
+    for _ in range(6):                        # estimates answered: the verdict becomes OK
+        est_pub.publish(valid_estimate_msg(t))
+        ros.spin_for(0.05)
+        st_pub.publish(assessment(t))
+        ros.spin_for(0.3)
+        t += 1.0
+    assert ros.spin_until(lambda: got and got[-1].level == AlarmLevel.OK, 5.0), [m.reason for m in got]
+    for _ in range(8):                        # the stability node has stopped answering
+        est_pub.publish(valid_estimate_msg(t))
+        ros.spin_for(0.3)
+        t += 1.0
+    assert ros.spin_until(lambda: got[-1].level == AlarmLevel.STALE, 5.0), got[-1].reason
+    assert "the stability stage is silent" in got[-1].reason

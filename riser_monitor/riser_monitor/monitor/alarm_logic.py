@@ -3,7 +3,11 @@
 Level policy (raw level of one update, highest rule wins; docs/nodes.md repeats it):
 
 * STALE    no heave estimate yet, the newest heave sample older than ``stale_after_s``, or the
-           estimate not valid / of quality below ``min_quality``: nothing trustworthy to judge.
+           estimate not valid / of quality below ``min_quality``: nothing trustworthy to judge;
+           or valid estimates keep coming (two or more, spanning more than ``stale_after_s``)
+           without a stability assessment for them: the stability stage is silent, and its last
+           verdict is not repeated as if it were current (the simulated stress still raises
+           CRITICAL at yield).
 * CRITICAL stress utilization sigma / sigma_y >= ``critical_utilization`` (1.0: yield, paper
            section 5), or regime STATIC_BUCKLING, or the simulated riser is NOW beyond the
            small-rotation model ((dw/dz)^2 > 0.2, section 4.1: the paper plots such points
@@ -164,8 +168,9 @@ def judge(policy: AlarmPolicy, yield_stress_pa: float, now_s: float,
           estimate: HeaveEstimate | None, stability: StabilityResult | None,
           state: RiserStateSummary | None, simulated_stress_pa: float = math.nan,
           last_heave_s: float = math.nan, input_faults: tuple = (), fatigue=None,
-          sea_state: SeaState | None = None) -> Verdict:
-    """The raw level for one update (policy in the module docstring)."""
+          sea_state: SeaState | None = None, stability_lag_s: float = 0.0) -> Verdict:
+    """The raw level for one update (policy in the module docstring).  ``stability_lag_s``: how
+    far valid estimates have run ahead of the newest stability assessment (``AlarmLogic``)."""
     if input_faults:
         return Verdict(AlarmLevel.STALE, Regime.UNKNOWN, "; ".join(input_faults))
     if estimate is None:
@@ -183,6 +188,16 @@ def judge(policy: AlarmPolicy, yield_stress_pa: float, now_s: float,
     if estimate.quality < policy.min_quality:
         return Verdict(AlarmLevel.STALE, Regime.UNKNOWN,
                        f"heave quality {estimate.quality:.2f} < {policy.min_quality:.2f}")
+    if stability is not None and stability_lag_s > policy.stale_after_s:
+        util = simulated_stress_pa / yield_stress_pa if math.isfinite(simulated_stress_pa) else math.nan
+        silent = f"no stability assessment for {stability_lag_s:.1f} s of valid estimates"
+        if math.isfinite(util) and util >= policy.critical_utilization:
+            return Verdict(AlarmLevel.CRITICAL, Regime.UNKNOWN,
+                           f"simulated bending stress {simulated_stress_pa / 1e6:.0f} MPa at or "
+                           f"beyond yield ({util:.2f} of sigma_y; {silent})",
+                           estimate.amplitude_m, estimate.frequency_rad_s, simulated_stress_pa, util)
+        return Verdict(AlarmLevel.STALE, Regime.UNKNOWN, f"{silent}: the stability stage is silent",
+                       estimate.amplitude_m, estimate.frequency_rad_s)
     if is_random_sea(sea_state):
         return judge_random_sea(policy, yield_stress_pa, sea_state, stability, state,
                                 simulated_stress_pa, fatigue)
@@ -371,6 +386,7 @@ class AlarmLogic:
         self.level_since_s = math.nan
         self._pending: list = []                    # [(stamp, raw level)] run of a different level
         self.last_verdict: Verdict | None = None
+        self._unanswered = 0                        # valid estimates since the last assessment
 
     # ---- inputs ----------------------------------------------------------------
     def on_heave(self, stamp_s: float) -> None:
@@ -380,6 +396,8 @@ class AlarmLogic:
 
     def on_estimate(self, est: HeaveEstimate) -> None:
         self.estimate = est
+        if est.valid:
+            self._unanswered += 1
         if est.epoch != self.epoch and est.sample_count > 0 and math.isfinite(est.stamp_s):
             # a screening discontinuity (clock jump): the data clock restarts at the new stamps
             self.epoch = est.epoch
@@ -395,6 +413,15 @@ class AlarmLogic:
 
     def on_stability(self, st: StabilityResult) -> None:
         self.stability = st
+        self._unanswered = 0
+
+    def stability_lag_s(self) -> float:
+        """How far valid estimates have run ahead of the newest stability assessment [s]: 0
+        until two have gone unanswered (one is normally on its way)."""
+        if self._unanswered < 2 or self.stability is None or self.estimate is None:
+            return 0.0
+        lag = self.estimate.stamp_s - self.stability.stamp_s
+        return lag if math.isfinite(lag) else 0.0
 
     def on_state(self, state: RiserStateSummary) -> None:
         self.state = state
@@ -420,7 +447,8 @@ class AlarmLogic:
         now_s = self.clock_s if math.isfinite(self.clock_s) else now_s
         verdict = judge(p, self.yield_stress_pa, now_s, self.estimate, self.stability, self.state,
                         self.simulated_stress_pa(), self.last_heave_s, self.input_faults,
-                        fatigue=self.fatigue, sea_state=self.sea_state)
+                        fatigue=self.fatigue, sea_state=self.sea_state,
+                        stability_lag_s=self.stability_lag_s())
         self.last_verdict = verdict
         raw = verdict.level
         stale_hold = ""

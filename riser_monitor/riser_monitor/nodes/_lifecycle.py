@@ -47,6 +47,7 @@ class ManagedNode(LifecycleNode):
         super().__init__(node_name, **kwargs)
         self.configured = False
         self.active = False
+        self.finalized = ""                 # why the node was shut down (lifecycle finalized)
         self.refusal = ""                        # why the last configure failed
         self._refusal_exc: Exception | None = None
         self._entities: list = []
@@ -153,14 +154,26 @@ class ManagedNode(LifecycleNode):
         return SUCCESS
 
     def on_shutdown(self, state) -> TransitionCallbackReturn:
-        self._pause()
-        self._release_all()
+        self._finish("finalized (shut down)")
         return SUCCESS
 
     def on_error(self, state) -> TransitionCallbackReturn:
-        self._pause()
-        self._release_all()
+        self._finish("finalized (error)")
         return SUCCESS
+
+    def _finish(self, why: str) -> None:
+        """Shutdown or error from any state: an active node says its last word first (the
+        alarm's last STALE, so the latched verdict is never a stale OK), as deactivate does."""
+        was_active = self.active
+        self._pause()
+        if was_active:
+            try:
+                self.deactivated()
+            except Exception as exc:           # the transition must still finish
+                self.get_logger().warning(f"{why}: last message not sent ({exc})")
+        self._release_all()
+        self.finalized = why
+        self.diagnostics.update()
 
     def destroy_node(self):
         self.active = False
@@ -192,6 +205,8 @@ class ManagedNode(LifecycleNode):
         if self.refusal:
             return health.Health(level=health.ERROR, message=f"configuration refused: "
                                  f"{self.refusal}")
+        if self.finalized:
+            return health.Health(level=health.STALE, message=self.finalized)
         if not self.configured:
             return health.Health(level=health.STALE, message="unconfigured")
         if not self.active:

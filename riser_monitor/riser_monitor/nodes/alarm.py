@@ -164,7 +164,8 @@ class AlarmNode(ManagedNode):
             return
         heave_age = now - self.logic.last_heave_s if math.isfinite(self.logic.last_heave_s) \
             else math.inf
-        if self.latest is None or heave_age > self.policy.stale_after_s or self.logic.input_faults:
+        if (self.latest is None or heave_age > self.policy.stale_after_s or self.logic.input_faults
+                or self.logic.stability_lag_s() > self.policy.stale_after_s):
             self._update(now)
         elif self.latest is not None:
             self._publish(self.latest, alarm=False)
