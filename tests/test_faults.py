@@ -311,3 +311,21 @@ def test_heave_at_1000_hz_is_thinned_counted_and_still_warns(floquet_map, critic
     assert counts["lost"] == 100
     assert counts["decimated"] == pytest.approx(0.975 * (est.stamp_s / 0.001 - 100), rel=0.01)
     assert est.sample_rate_hz == pytest.approx(25.0, rel=0.05)
+
+
+def test_one_far_future_stamp_does_not_switch_the_high_rate_thinning_off():
+    """A single +1 day stamp in a 100 Hz stream: thinning goes on, nothing counted as lost; a
+    persistent clock jump back by 30 s is followed after a few samples."""
+    from riser_monitor.monitor.screening import Decimator
+    d = Decimator(25.0)
+    t = np.arange(0.0, 20.0, 0.01)
+    passed = [d.push(float(x), 0.0) for x in t[:1000]]
+    d.push(10.0 + 86400.0, 0.0)                     # the bad stamp
+    passed += [d.push(float(x), 0.0) for x in t[1000:]]
+    assert d.lost == 0
+    after = np.array(passed[1000:])
+    assert 0.18 < after.mean() <= 0.26          # 1 of 4-5 (25 of 100 Hz) still; without: all
+    back = np.arange(-10.0, 0.0, 0.01)              # the clock jumped back 30 s and stays there
+    kept = np.array([d.push(float(x), 0.0) for x in back])
+    assert 0.18 < kept[Decimator.JUMP_CONFIRM + 10:].mean() <= 0.26
+    assert d.lost == 0

@@ -395,7 +395,16 @@ class Decimator:
     nominal periods, the nominal period the median of the recent spacings) are counted as
     ``lost``.  Heave lives below 0.5 Hz, so 25 Hz keeps every feature the estimator and the
     model use, and a node's callback stays cheap at 1000 Hz.
+
+    A stamp that jumps by more than ``JUMP_S`` (forward or back) is passed to the screen but
+    not followed until ``JUMP_CONFIRM`` samples continue from it: one far-future stamp (a bad
+    clock) would otherwise hold the data clock there, every later sample would look out of
+    order and pass unthinned for the rest of the run, and the jump would count as millions of
+    ``lost`` samples.  A real outage or clock jump is followed once the samples after it agree.
     """
+
+    JUMP_S = 10.0               # [s] a stamp this far from the last one is held until confirmed
+    JUMP_CONFIRM = 8            # samples continuing from a jump that make it the stream's time
 
     max_rate_hz: float = 25.0
 
@@ -411,12 +420,34 @@ class Decimator:
         self._dts: deque = deque(maxlen=64)
         self._nominal = math.nan
         self._age = 0
+        self._jump: list = []                             # stamps continuing from a jump
+
+    def _held_jump(self, t_s: float) -> bool:
+        """True while ``t_s`` is part of an unconfirmed jump (module docstring)."""
+        if not math.isfinite(self._last_t) or abs(t_s - self._last_t) <= self.JUMP_S:
+            self._jump.clear()
+            return False
+        if self._jump and not 0.0 < t_s - self._jump[-1] <= self.JUMP_S:
+            self._jump.clear()                            # not a continuation: a new candidate
+        self._jump.append(t_s)
+        if len(self._jump) < self.JUMP_CONFIRM:
+            return True
+        # confirmed: the stream's time is now there (an outage forward counts its lost samples)
+        first = self._jump[0]
+        if first > self._last_t and math.isfinite(self._nominal):
+            self.lost += int(round((first - self._last_t) / self._nominal)) - 1
+        self._last_t = self._jump[-2]
+        self._bin_end = -math.inf
+        self._jump.clear()
+        return False
 
     def push(self, t_s: float, h_m: float) -> bool:
         """True when the sample is to be screened, False when it is thinned out."""
         self.received += 1
         if not math.isfinite(t_s):
             return True                                   # the screen counts it
+        if self._held_jump(t_s):
+            return True                                   # the screen judges it
         newer = not math.isfinite(self._last_t) or t_s > self._last_t
         if math.isfinite(self._last_t) and t_s > self._last_t:
             dt = t_s - self._last_t
