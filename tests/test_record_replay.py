@@ -193,6 +193,9 @@ def test_a_split_into_a_single_file_is_refused_at_start_and_a_kept_file_is_named
     with pytest.raises(ValueError, match="names a single .mcap file"):
         RecorderNode(context=ros.context, parameter_overrides=[
             Parameter("output", value=str(tmp_path / "r.mcap")), Parameter("split_size_mb", value=10.0)])
+    from riser_monitor.nodes.record import default_output
+    assert default_output("/riser_a").startswith("riser_riser_a_2") and default_output("/") != \
+        default_output("/riser_b")                    # two risers' recorders in one directory
     kept = tmp_path / "run1.mcap"
     kept.write_bytes(b"an earlier recording")
     rec = _recorder(ros, kept, topics=["platform/heave"])

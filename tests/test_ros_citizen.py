@@ -451,3 +451,24 @@ def test_the_live_alarm_turns_stale_when_the_stability_node_falls_silent(ros):
         t += 1.0
     assert ros.spin_until(lambda: got[-1].level == AlarmLevel.STALE, 5.0), got[-1].reason
     assert "the stability stage is silent" in got[-1].reason
+
+
+def test_a_stop_signal_during_start_up_is_a_stop_not_a_refusal():
+    """SIGTERM while the nodes are still being built invalidates the context; their failure is
+    then a clean exit 0, not "refused to start" with 1 (a real bad parameter still gives 1)."""
+    import os
+    import subprocess
+    import sys
+    code = ("import sys, rclpy\n"
+            "from riser_monitor.nodes._common import run_nodes\n"
+            "def stopped():\n"
+            "    rclpy.shutdown()          # what the SIGTERM handler does\n"
+            "    raise RuntimeError('Failed to create publisher: context is invalid')\n"
+            "def refused():\n"
+            "    raise ValueError('bad parameter')\n"
+            "sys.exit(10 * run_nodes(stopped, ['x']) + run_nodes(refused, ['x']))\n")
+    env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
+                       timeout=60)
+    assert p.returncode == 1, p.stderr            # 10 * 0 + 1
+    assert "refused" in p.stderr and "context is invalid" not in p.stderr

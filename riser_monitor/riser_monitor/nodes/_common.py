@@ -464,6 +464,8 @@ def run_nodes(factory, args=None, *, multithreaded=False, on_start=None,
             check_overrides(nodes, shipped_parameter_names())
             check_command_line(nodes, argv)
         except Exception as exc:
+            if not rclpy.ok():            # SIGTERM / Ctrl-C during start-up: a stop, not a refusal
+                return 0
             rclpy.logging.get_logger("riser_monitor").fatal(f"{refusal}: {exc}")
             return 1
         multi = bool(multithreaded(nodes) if callable(multithreaded) else multithreaded)

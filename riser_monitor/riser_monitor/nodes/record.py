@@ -90,8 +90,11 @@ def adapt_qos(offers) -> QoSProfile:
     return qos
 
 
-def default_output() -> str:
-    return datetime.now(timezone.utc).strftime("riser_%Y%m%d_%H%M%S")
+def default_output(namespace: str = "/") -> str:
+    """``riser_<UTC time>``, with the node's namespace when it has one (two risers recording
+    from one directory in the same second got the same name: ``riser_riser_a_20261224_...``)."""
+    ns = namespace.strip("/").replace("/", "_")
+    return datetime.now(timezone.utc).strftime(f"riser_{ns + '_' if ns else ''}%Y%m%d_%H%M%S")
 
 
 class RecorderNode(Node):
@@ -104,8 +107,8 @@ class RecorderNode(Node):
             d = ParameterDescriptor(description=description, read_only=True)
             return self.declare_parameter(name, default, d).value
 
-        self.output = str(p("output", "", "bag directory (or .mcap file); '' = riser_<UTC time>")) \
-            or default_output()
+        self.output = str(p("output", "", "bag directory (or .mcap file); '' = riser_[<namespace>_]"
+                              "<UTC time>")) or default_output(self.get_namespace())
         topics = list(p("topics", DEFAULT_TOPICS, "topics to record"))
         type_entries = list(p("types", [""], "topic=pkg/msg/Type for topics not yet published"))
         split_size_mb = float(p("split_size_mb", 0.0, "new file beyond this size [MB]; 0 = never"))
