@@ -189,3 +189,23 @@ def test_amplitude_margin_is_the_distance_to_the_nearest_unit_multiplier_crossin
     flat = GridMap(kind="floquet", omega_rad_s=om, amplitude_m=am,
                    variables={"max_multiplier": np.full((2, 11), 0.5)}, params=RiserParams())
     assert math.isnan(amplitude_margin_m(flat, 1.5, 1.0))
+
+
+def test_a_second_monitor_filling_its_window_does_not_blind_this_one():
+    """Another suite in the namespace (graph notes) starts: its invalid estimates interleave with
+    this suite's valid ones; the verdict stays judged (it went STALE for a window fill)."""
+    logic = AlarmLogic(AlarmPolicy(stale_after_s=3.0, stale_exit_updates=3), SIGMA_Y)
+    for t in (0.0, 1.0, 2.0):
+        logic.on_estimate(estimate(t))
+        logic.on_stability(stability(t))
+        assert logic.update(t).level == AlarmLevel.OK
+    logic.notes = ("ANOTHER MONITOR in this namespace: ...",)
+    for t in (3.0, 4.0, 5.0, 6.0):
+        logic.on_estimate(estimate(t - 0.5, valid=False))      # the other suite's
+        assert logic.update(t - 0.5).level == AlarmLevel.OK
+        logic.on_estimate(estimate(t))
+        logic.on_stability(stability(t))
+        assert logic.update(t).level == AlarmLevel.OK
+    logic.notes = ()                                            # alone again: invalid counts
+    logic.on_estimate(estimate(7.0, valid=False))
+    assert logic.update(7.0).level == AlarmLevel.STALE

@@ -395,6 +395,14 @@ class AlarmLogic:
                 self.last_heave_s, stamp_s)
 
     def on_estimate(self, est: HeaveEstimate) -> None:
+        if (self.notes and not est.valid and self.estimate is not None and self.estimate.valid
+                and est.stamp_s - self.estimate.stamp_s <= self.policy.stale_after_s):
+            # another monitor in this namespace (``notes``) that is still filling its window: its
+            # not-yet-valid estimates do not displace this one's valid one (they blinded it for
+            # a window fill, ~60 s); the heave they report is still heave
+            if est.sample_count > 0:
+                self.on_heave(est.stamp_s)
+            return
         self.estimate = est
         if est.valid:
             self._unanswered += 1
