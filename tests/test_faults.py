@@ -329,3 +329,19 @@ def test_one_far_future_stamp_does_not_switch_the_high_rate_thinning_off():
     kept = np.array([d.push(float(x), 0.0) for x in back])
     assert 0.18 < kept[Decimator.JUMP_CONFIRM + 10:].mean() <= 0.26
     assert d.lost == 0
+
+
+def test_diagnostics_of_the_heave_input_count_what_the_screen_rejected_by_reason():
+    from riser_monitor.monitor.health import input_health
+    from riser_monitor.monitor.records import HeaveEstimate
+    est = HeaveEstimate(stamp_s=100.0, amplitude_m=0.5, frequency_rad_s=1.6, period_s=3.93,
+                        mean_m=0.0, phase_rad=0.0, significant_amplitude_m=0.7,
+                        peak_frequency_rad_s=1.6, window_s=200.0, sample_count=2000,
+                        rejected_count=7, rejected_total=9, sample_rate_hz=10.0, gap_s=0.1,
+                        coverage=1.0, harmonic_fraction=0.98, quality=0.98, valid=True,
+                        rejected_by_reason=(("rate", 7), ("stamp", 2)))
+    h = input_health(received=2009, silent_s=0.1, stale_after_s=5.0, estimate=est,
+                     topic="/platform/heave")
+    values = dict(h.values)
+    assert h.level == 0 and values["rejected_total"] == "9" and values["rejected_in_window"] == "7"
+    assert values["rejected_rate"] == "7" and values["rejected_stamp"] == "2"

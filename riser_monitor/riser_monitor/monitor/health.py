@@ -61,7 +61,12 @@ def input_health(*, received: int, silent_s: float, stale_after_s: float, estima
     if estimate is not None:
         values += (("valid", str(bool(estimate.valid))), ("quality", _fmt(estimate.quality, ".2f")),
                    ("amplitude_m", _fmt(estimate.amplitude_m, ".3f")),
-                   ("frequency_rad_s", _fmt(estimate.frequency_rad_s, ".4f")))
+                   ("frequency_rad_s", _fmt(estimate.frequency_rad_s, ".4f")),
+                   # what the screen took out (spikes, bad stamps, ...) and thinned, by reason
+                   ("rejected_in_window", str(int(estimate.rejected_count))),
+                   ("rejected_total", str(int(estimate.rejected_total))))
+        values += tuple((f"rejected_{reason}", str(int(n)))
+                        for reason, n in getattr(estimate, "rejected_by_reason", ()) or ())
     if received == 0:
         return Health(level=STALE, message=f"no heave received on {topic} yet", values=values)
     if not silent_s <= stale_after_s:
