@@ -50,6 +50,9 @@ def test_graph_checks_name_the_wrong_type_two_sensors_and_a_second_suite():
     # two sources with the same name (two suites' synthetic_heave) are still two
     (two,) = input_faults("/platform/heave", [("/synthetic_heave", POINT)] * 2, POINT)
     assert "2 publishers of heave" in two and "mixed" in two
+    assert "a restarted sensor" in two           # the same name twice may be a restart
+    (two,) = input_faults("/platform/heave", [("/mru_a", POINT), ("/mru_b", POINT)], POINT)
+    assert "two sensors would be mixed" in two and "restarted" not in two
     assert suite_notes({"/riser/alarm": ["/alarm"]}) == ()
     (note,) = suite_notes({"/riser/alarm": ["/alarm", "/alarm"]})
     assert note.startswith("ANOTHER MONITOR")

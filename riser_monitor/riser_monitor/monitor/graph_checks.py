@@ -32,8 +32,11 @@ def input_faults(topic: str, publishers, expected_type: str) -> tuple:
                    f"{expected_type} (parameter input_type): no heave received")
     right = sorted(n for n, ty in pubs if ty == expected_type)      # endpoints, not names
     if len(right) > 1:
-        out.append(f"{len(right)} publishers of heave on {topic} ({', '.join(right)}): samples "
-                   "of two sensors would be mixed; keep one")
+        why = ("samples of two sensors would be mixed; keep one" if len(set(right)) == len(right)
+               else "one node name twice: two sensors under one name, whose samples would be "
+                    "mixed (keep one), or a restarted sensor whose old endpoint has not expired "
+                    "yet (DDS lease, ~20 s)")
+        out.append(f"{len(right)} publishers of heave on {topic} ({', '.join(right)}): {why}")
     return tuple(out)
 
 
