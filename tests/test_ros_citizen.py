@@ -288,6 +288,12 @@ def test_cleanup_and_configure_with_another_riser_without_restarting(ros, maps):
     est_pub = probe.create_publisher(HeaveEstimate, "heave/estimate", 10)
     got = ros.collect(probe, StabilityAssessment, "riser/stability", latched_qos())
     lc = Lifecycle(ros, probe, "stability")
+    # unconfigured from the start (autostart false): the structural parameters are there to set
+    assert lc.state() == "unconfigured"
+    (r,) = set_params(ros, probe, "stability", riser__a1=OTHER.a1)
+    assert r.successful, r.reason
+    (r,) = set_params(ros, probe, "stability", riser__a1=RiserParams().a1)
+    assert r.successful, r.reason
     assert lc.set("configure") and lc.set("activate") and lc.state() == "active"
     assert ros.wait_for_subscribers(est_pub, 1, timeout_s=10.0)
     est_pub.publish(valid_estimate_msg(10.0))

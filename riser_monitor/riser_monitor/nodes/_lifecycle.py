@@ -41,6 +41,7 @@ class ManagedNode(LifecycleNode):
     """A lifecycle node built by ``configure()``; see the module docstring."""
 
     TASK = ""                 # its /diagnostics task (monitor/health.py)
+    CONFIG_NODE = ""          # its MonitorConfig fields (``node=``), "" = none
 
     @c.destroyed_on_failure
     def __init__(self, node_name: str, *, autostart: bool | None = None, **kwargs):
@@ -64,6 +65,22 @@ class ManagedNode(LifecycleNode):
                  guard=self._guard_structural)
         if param_autostart if autostart is None else autostart:
             self.start()
+        else:
+            self.declare_structural()
+
+    def declare_structural(self) -> None:
+        """Declare the structural parameters (``riser.*``, this node's MonitorConfig fields) now,
+        so that a node left unconfigured for a lifecycle manager takes them before its first
+        configure (they were declared by configure, so ``param set`` failed until a
+        configure / cleanup round trip).  A value refused here is the refusal the first
+        configure reports."""
+        try:
+            c.declare_riser(self)
+            if self.CONFIG_NODE:
+                c.declare_monitor_config(self, self.CONFIG_NODE)
+        except Exception as exc:
+            self.refusal, self._refusal_exc = str(exc), exc
+            self.get_logger().error(f"configuration refused: {exc}")
 
     # ---- what a subclass writes ---------------------------------------------------------
     def configure(self) -> None:

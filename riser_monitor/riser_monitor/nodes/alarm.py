@@ -39,13 +39,14 @@ from ._lifecycle import ManagedNode
 
 class AlarmNode(ManagedNode):
     TASK = "alarm"
+    CONFIG_NODE = "alarm"
 
     def __init__(self, **kwargs):
         super().__init__(kwargs.pop("node_name", "alarm"), **kwargs)
 
     def configure(self) -> None:
         self.params = c.declare_riser(self)
-        self.monitor_config = c.declare_monitor_config(self, "alarm")
+        self.monitor_config = c.declare_monitor_config(self, self.CONFIG_NODE)
         self.policy = self.monitor_config.alarm
         self.frame_id = c.declare(self, "frame_id", "riser", "frame_id of the alarms", read_only=True)
         self.input_type = c.declare(self, "input_type", "pointstamped",

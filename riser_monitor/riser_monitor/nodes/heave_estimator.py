@@ -38,12 +38,13 @@ from ._lifecycle import ManagedNode
 
 class HeaveEstimatorNode(ManagedNode):
     TASK = "input"
+    CONFIG_NODE = "heave_estimator"
 
     def __init__(self, **kwargs):
         super().__init__(kwargs.pop("node_name", "heave_estimator"), **kwargs)
 
     def configure(self) -> None:
-        config = c.declare_monitor_config(self, "heave_estimator")
+        config = c.declare_monitor_config(self, self.CONFIG_NODE)
         self.monitor_config = config
         self.config = config.estimator
         self.period_s = config.estimate_period_s

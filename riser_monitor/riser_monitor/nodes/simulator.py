@@ -43,13 +43,14 @@ from ._lifecycle import ManagedNode
 
 class SimulatorNode(ManagedNode):
     TASK = "simulator"
+    CONFIG_NODE = "simulator"
 
     def __init__(self, **kwargs):
         super().__init__(kwargs.pop("node_name", "simulator"), **kwargs)
 
     def configure(self) -> None:
         self.params = c.declare_riser(self)
-        self.config = c.declare_monitor_config(self, "simulator")
+        self.config = c.declare_monitor_config(self, self.CONFIG_NODE)
         self.monitor_config = self.config
         self.markers = c.declare(self, "markers", True, "publish riser/markers for RViz/Foxglove",
                                  read_only=True)

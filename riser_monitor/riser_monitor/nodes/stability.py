@@ -32,6 +32,7 @@ from ._lifecycle import ManagedNode
 
 class StabilityNode(ManagedNode):
     TASK = "maps"
+    CONFIG_NODE = "stability"
 
     def __init__(self, **kwargs):
         super().__init__(kwargs.pop("node_name", "stability"), **kwargs)
@@ -39,7 +40,7 @@ class StabilityNode(ManagedNode):
     def configure(self) -> None:
         """Riser and maps for THIS riser (MapMismatchError refuses the configuration)."""
         self.params = c.declare_riser(self)
-        self.config = c.declare_monitor_config(self, "stability")
+        self.config = c.declare_monitor_config(self, self.CONFIG_NODE)
         self.monitor_config = self.config
         self.frame_id = c.declare(self, "frame_id", "riser", "frame_id of the assessments",
                                   read_only=True)
