@@ -69,7 +69,8 @@ def test_floquet_json_verdicts():
     ("maps", "--only", "nosuch"),
     ("maps", "--method", "modal"),          # would overwrite the shipped converged maps
     ("maps", "--workers", "0"),
-    ("modes", "--count", "100000"),          # a dense 4e5-square eigen-problem: refused, not a MemoryError
+    ("modes", "--count", "100000"),
+    ("buckling", "--param", "E=1"),           # the Airy grid would need 2e7 points (ran > 120 s)          # a dense 4e5-square eigen-problem: refused, not a MemoryError
     ("seamaps", "--connect-timeout", "-1"),
     ("seamaps", "--connect-timeout", "nan"),
 ])

@@ -26,7 +26,10 @@ def run(parser, args) -> int:
         if args.method == "airy":
             parser.error("--method airy needs the inextensible tension model; use --method eigen")
         methods = ("eigen",)
-    values = {m: critical_set_down_m(params, method=m) for m in methods}
+    try:
+        values = {m: critical_set_down_m(params, method=m) for m in methods}
+    except ValueError as exc:                  # e.g. a riser the Airy grid cannot resolve
+        parser.error(str(exc))
     a = values[methods[0]]
     result = {
         "critical_set_down_m": a,

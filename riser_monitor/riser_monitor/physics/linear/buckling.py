@@ -124,6 +124,9 @@ def _airy_determinant_on_grid(psi_b: float, psi_t: float, n: int) -> float:
     return float(np.linalg.det(m))
 
 
+AIRY_MAX_POINTS = 200_000      # grid points of one determinant (Table 1: 3 573)
+
+
 def airy_determinant(params: RiserParams, set_down_m: float, points_per_unit: int = 50) -> float:
     """Boundary determinant of eq. (19) at set-down a (Richardson-extrapolated trapezoid)."""
     alpha = params.alpha
@@ -133,6 +136,11 @@ def airy_determinant(params: RiserParams, set_down_m: float, points_per_unit: in
     psi_t = (alpha * f - kappa) / a23
     psi_b = (alpha * (f - 1.0) - kappa) / a23
     n = int(max(points_per_unit * (psi_t - psi_b), 2000))
+    if n > AIRY_MAX_POINTS:
+        # psi spans L / (EI / W_a)^(1/3): a riser hundreds of times softer than steel in bending
+        # needs millions of points per determinant, and the root search hundreds of them
+        raise ValueError(f"the Airy method needs {n} grid points for this riser (psi spans "
+                         f"{psi_t - psi_b:.3g}, the length over the buckling length); use method='eigen'")
     d1 = _airy_determinant_on_grid(psi_b, psi_t, n)
     d2 = _airy_determinant_on_grid(psi_b, psi_t, 2 * n - 1)
     return (4.0 * d2 - d1) / 3.0
