@@ -221,10 +221,12 @@ class BagReader:
         self.topics: dict[str, BagTopic] = self._collect_topics()
 
     def _warn(self, text: str) -> None:
+        """To ``on_warning`` when the caller reports warnings itself, else to the log (once)."""
         self.warnings.append(text)
-        LOG.warning("%s", text)
         if self._on_warning is not None:
             self._on_warning(text)
+        else:
+            LOG.warning("%s", text)
 
     @property
     def truncated(self) -> bool:
