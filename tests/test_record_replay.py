@@ -399,11 +399,24 @@ def test_a_damaged_chunk_is_one_error_line_offline_and_a_failed_exit_live(ros, t
     mid = ci.chunk_start_offset + ci.chunk_length // 2
     data[mid:mid + 32] = bytes(b ^ 0xFF for b in data[mid:mid + 32])   # inside a compressed chunk
     bag.write_bytes(bytes(data))
+    earlier = tmp_path / "analysis.mcap"
+    earlier.write_bytes(b"an earlier analysis")
+    with pytest.raises(SystemExit) as exc:     # (not a bag: refused before anything is read)
+        replay.main(["--offline", "--no-progress", str(bag), "--output", str(earlier)])
+    assert exc.value.code == 2 and earlier.read_bytes() == b"an earlier analysis"
+    capsys.readouterr()
     with pytest.raises(SystemExit) as exc:
         replay.main(["--offline", "--no-progress", str(bag)])
     assert exc.value.code == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "is corrupt after" in err[0]
+    from riser_monitor.bag.offline import analyze_bag
+    good = tmp_path / "good_analysis.mcap"
+    analyze_bag(BAGS / "stable.mcap", output=good, progress=False)
+    before = good.read_bytes()
+    with pytest.raises(BagError, match="is corrupt after"):
+        analyze_bag(bag, output=good, progress=False)          # an earlier output of ours
+    assert good.read_bytes() == before and not list(tmp_path.glob("*.partial.mcap"))
     assert replay.main([str(bag), "--rate", "1000", "--delay", "0"]) == 1
     from rclpy.parameter import Parameter
     with pytest.raises(ValueError, match="skips the whole bag"):       # nothing would be played

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import enum
 import math
+import os
 import sys
 import time
 import dataclasses
@@ -385,9 +386,13 @@ def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topi
 
     definitions = definitions or DefinitionSource()
     encoder = writer = None
+    partial = None              # a single-file output is written beside it, moved on success
     if output is not None:
         encoder = make_encoder(definitions)
-        writer = BagWriter(output, writer_options or WriterOptions(flush_period_s=0),
+        target = Path(output)
+        if target.suffix == ".mcap":
+            partial = target.with_name(target.stem + ".partial.mcap")
+        writer = BagWriter(partial or output, writer_options or WriterOptions(flush_period_s=0),
                            definitions=definitions, overwrite=True)  # derived data: re-runs replace it
         for t, ty in OUTPUT_TOPICS.values():
             writer.add_topic(t, ty, definition=definitions.full_text(ty))
@@ -450,6 +455,7 @@ def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topi
         for m in messages:
             yield m, decode(m.data)
 
+    done = False
     try:
         for m, msg in samples():
             t = stamp_seconds(msg.header)
@@ -460,6 +466,7 @@ def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topi
             handle(pipeline.push_heave(t, float(msg.point.z)), m.log_time_ns)
             if progress and summary.samples % 64 == 0:
                 bar.update(summary.samples, summary.data_end_s - summary.data_start_s)
+        done = True
     finally:
         if own_pipeline:
             pipeline.close()
@@ -467,6 +474,11 @@ def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topi
         bar.close(summary.samples, summary.duration_s)
         if writer is not None:
             writer.close()
+            if partial is not None:    # a failed run (a damaged chunk) keeps the earlier output
+                if done:
+                    os.replace(partial, output)
+                else:
+                    partial.unlink(missing_ok=True)
     return summary
 
 
