@@ -348,23 +348,20 @@ class BagReader:
             reader = make_reader(fh, validate_crcs=True)   # a damaged chunk is an error, not data
             topic_list = None if wanted is None else sorted(wanted)
             items = reader.iter_messages(topics=topic_list, log_time_order=True)
+            last_ns = None                 # log time of the last message read
             while True:
                 try:
                     schema, channel, msg = next(items)
                 except StopIteration:
                     return
                 except Exception as exc:   # a chunk that does not decompress or parse
-                    raise CorruptBagError(f"{str(ix.path)!r} is corrupt after {self._read_s(ix)}: "
+                    where = ("its start" if last_ns is None or self.start_ns is None
+                             else f"{(last_ns - self.start_ns) * 1e-9:.1f} s")
+                    raise CorruptBagError(f"{str(ix.path)!r} is corrupt after {where}: "
                                           f"{type(exc).__name__}: {exc}") from None
-                self._last_ns = msg.log_time
+                last_ns = msg.log_time
                 yield BagMessage(channel.topic, schema.name if schema else "", msg.data,
                                  msg.log_time, msg.publish_time, msg.sequence)
-
-    def _read_s(self, ix: _FileIndex) -> str:
-        last = getattr(self, "_last_ns", None)
-        if last is None or self.start_ns is None:
-            return "its start"
-        return f"{(last - self.start_ns) * 1e-9:.1f} s"
 
     def _messages_scan(self, ix: _FileIndex, wanted) -> Iterator[BagMessage]:
         channels: dict[int, tuple[str, str]] = {}

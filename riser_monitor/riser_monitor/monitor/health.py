@@ -65,8 +65,7 @@ def input_health(*, received: int, silent_s: float, stale_after_s: float, estima
                    # what the screen took out (spikes, bad stamps, ...) and thinned, by reason
                    ("rejected_in_window", str(int(estimate.rejected_count))),
                    ("rejected_total", str(int(estimate.rejected_total))))
-        values += tuple((f"rejected_{reason}", str(int(n)))
-                        for reason, n in getattr(estimate, "rejected_by_reason", ()) or ())
+        values += tuple((f"rejected_{reason}", str(int(n))) for reason, n in estimate.rejected_by_reason)
     if received == 0:
         return Health(level=STALE, message=f"no heave received on {topic} yet", values=values)
     if not silent_s <= stale_after_s:

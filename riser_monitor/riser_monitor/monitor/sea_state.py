@@ -655,14 +655,18 @@ def m0_lag_weights(weights: np.ndarray, starts: np.ndarray, n: int) -> np.ndarra
         g[s0:s0 + nseg] += row / row.sum()
     g /= max(len(starts), 1)
     nlag = max(1, nseg // 4)
-    m = 1 << int(math.ceil(math.log2(2 * n)))
-    gamma = np.fft.irfft(np.abs(np.fft.rfft(g, m)) ** 2, m)[:nlag]
-    win = np.sqrt(u.mean(axis=0))                 # the lag window of the (mean) window
-    lam = np.array([float(win[:nseg - k] @ win[k:]) for k in range(nlag)]) / float(win @ win)
-    c = gamma / lam**2
+    gamma = _autocorrelation(g, nlag)
+    lam = _autocorrelation(np.sqrt(u.mean(axis=0)), nlag)   # of the (mean) window
+    c = gamma / (lam / lam[0]) ** 2
     c[1:] *= 2.0
     c.flags.writeable = False
     return c
+
+
+def _autocorrelation(x: np.ndarray, nlag: int) -> np.ndarray:
+    """``sum_t x_t x_{t+tau}`` for tau = 0 .. nlag - 1 (FFT, zero-padded: no wrap-around)."""
+    m = 1 << int(math.ceil(math.log2(2 * x.size)))
+    return np.fft.irfft(np.abs(np.fft.rfft(x, m)) ** 2, m)[:nlag]
 
 
 @functools.lru_cache(maxsize=32)
