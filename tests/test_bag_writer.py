@@ -239,6 +239,35 @@ def test_file_cut_mid_chunk_reads_every_message_of_the_whole_chunks_before_the_c
         assert got == expected, f"cut inside chunk {k}"
 
 
+def test_a_damaged_chunk_is_an_error_in_a_whole_file_and_in_a_cut_one_never_data(
+        tmp_path, typestore, definitions):
+    """A cut is where a recorder died; a damaged chunk before it is not a cut: its messages
+    must not be read as data (a footerless file used to read them unchecked)."""
+    from riser_monitor.bag.reader import CorruptBagError
+    full = tmp_path / "full.mcap"
+    written = _write_sample(full, typestore, definitions, n_heave=400, n_alarm=0,
+                            options=WriterOptions(chunk_size_bytes=2048, flush_period_s=0))
+    with open(full, "rb") as fh:
+        chunks = sorted(make_reader(fh).get_summary().chunk_indexes, key=lambda c: c.chunk_start_offset)
+    c = chunks[2]
+    data = bytearray(full.read_bytes())
+    mid = c.chunk_start_offset + c.chunk_length // 2
+    data[mid:mid + 16] = bytes(b ^ 0xFF for b in data[mid:mid + 16])
+    cut_at = chunks[-2].chunk_start_offset + chunks[-2].chunk_length // 2
+    times = [t for t, _ in written["/platform/heave"]]
+    before = [t for t in times if t <= chunks[1].message_end_time]
+    for name, raw in (("damaged.mcap", data), ("damaged_cut.mcap", data[:cut_at])):
+        path = tmp_path / name
+        path.write_bytes(bytes(raw))
+        r = BagReader(path)
+        got = []
+        with pytest.raises(CorruptBagError, match="is corrupt after .*CRCValidationError"):
+            for m in r.messages():
+                got.append(m.log_time_ns)
+        assert got == before, name
+        assert not r.warnings, name       # not reported as a cut
+
+
 def test_unflushed_writer_file_is_readable_up_to_the_last_flush(tmp_path, typestore, definitions):
     """A writer that is never closed (as after SIGKILL) leaves what it flushed."""
     path = tmp_path / "killed.mcap"

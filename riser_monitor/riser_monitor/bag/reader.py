@@ -3,7 +3,9 @@
 A complete file is read through its summary (log-time order).  A file without a valid footer,
 as a hard-killed recorder leaves it, is read sequentially (file order, which for a recorder is
 arrival order) up to the last record that is whole; the rest is reported in
-:attr:`BagReader.warnings` (and logged), never raised.
+:attr:`BagReader.warnings` (and logged), never raised.  A record that is whole but damaged (its
+chunk fails the CRC or does not decompress) is not a cut: reading it raises
+:class:`CorruptBagError`, in a complete file and in a footerless one alike.
 
 Refused with :class:`BagError` subclasses and a message naming the file:
 
@@ -26,6 +28,7 @@ from typing import Callable, Iterable, Iterator, NamedTuple
 import yaml
 from mcap.reader import make_reader
 from mcap.records import Channel, Footer, Header, Message, Metadata, Schema, Statistics
+from mcap.data_stream import EndOfFile
 from mcap.stream_reader import StreamReader
 
 from .qos import QosRecord, parse_profiles
@@ -56,7 +59,8 @@ class UndecodableTypeError(BagError):
 
 
 class CorruptBagError(BagError):
-    """A bag whose index is whole but whose data does not decode (a damaged chunk)."""
+    """A bag whose data does not decode (a damaged chunk: its CRC fails or it does not
+    decompress), raised when the reading reaches it, indexed or footerless alike."""
 
 
 @dataclass(frozen=True)
@@ -131,6 +135,7 @@ class _FileIndex:
         self.end_ns: int | None = None
         self.truncated = False
         self.truncation: str = ""
+        self.damage: str = ""            # a footerless file with a damaged record before its end
         with open(path, "rb") as fh:
             magic = fh.read(8)
         if magic != MAGIC:
@@ -163,16 +168,20 @@ class _FileIndex:
     def _from_scan(self) -> None:
         self.header = Header(profile="", library="")
         with open(self.path, "rb") as fh:
-            records = StreamReader(fh).records
+            records = StreamReader(fh, validate_crcs=True).records
             n_msgs = 0
             while True:
                 try:
                     rec = next(records)
                 except StopIteration:
                     break
-                except Exception as exc:  # cut inside a record or a chunk
+                except EndOfFile as exc:  # cut inside a record or a chunk
                     self.truncated = True
                     self.truncation = f"{type(exc).__name__}: {exc}"
+                    break
+                except Exception as exc:  # a whole record that fails its CRC or does not parse
+                    self.truncated = True
+                    self.damage = self.truncation = f"{type(exc).__name__}: {exc}"
                     break
                 if isinstance(rec, Header):
                     self.header = rec
@@ -215,7 +224,7 @@ class BagReader:
                     raise UnsupportedBagError(
                         f"{str(ix.path)!r}: topic {ch.topic!r} has message encoding "
                         f"{ch.message_encoding!r}, expected {MESSAGE_ENCODING!r}")
-            if ix.truncated:
+            if ix.truncated and not ix.damage:   # (a damaged one raises when it is reached)
                 self._warn(f"{ix.path}: truncated bag ({ix.truncation}); reading the "
                            f"{sum(ix.counts.values())} messages before the cut")
         self.topics: dict[str, BagTopic] = self._collect_topics()
@@ -367,19 +376,26 @@ class BagReader:
         channels: dict[int, tuple[str, str]] = {}
         schemas: dict[int, str] = {}
         with open(ix.path, "rb") as fh:
-            records = StreamReader(fh).records
+            records = StreamReader(fh, validate_crcs=True).records
+            last_ns = None
             while True:
                 try:
                     rec = next(records)
                 except StopIteration:
                     return
-                except Exception:
+                except EndOfFile:
                     return  # the cut; already reported when the bag was opened
+                except Exception as exc:   # damaged before the cut: an error, not data
+                    where = ("its start" if last_ns is None or ix.start_ns is None
+                             else f"{(last_ns - ix.start_ns) * 1e-9:.1f} s")
+                    raise CorruptBagError(f"{str(ix.path)!r} is corrupt after {where}: "
+                                          f"{type(exc).__name__}: {exc}") from None
                 if isinstance(rec, Schema):
                     schemas[rec.id] = rec.name
                 elif isinstance(rec, Channel):
                     channels[rec.id] = (rec.topic, schemas.get(rec.schema_id, ""))
                 elif isinstance(rec, Message):
+                    last_ns = rec.log_time
                     topic, type_name = channels.get(rec.channel_id, ("", ""))
                     if wanted is None or topic in wanted:
                         yield BagMessage(topic, type_name, rec.data, rec.log_time,
