@@ -1,6 +1,6 @@
 """riser/fatigue in bags (issue 15): the offline analysis writes /riser/fatigue (decoded by rosbags
 from the embedded schema) and counts into a store of its own beside the output bag, replaced on
-a re-run like the bag; never the live monitor's store."""
+a re-run that completes, like the bag, and kept by one that fails; never the live monitor's store."""
 from __future__ import annotations
 
 import json
@@ -18,8 +18,7 @@ MANIFEST = json.loads((BAGS / "manifest.json").read_text()) if (BAGS / "manifest
 @pytest.mark.skipif("stable" not in MANIFEST, reason="no sample bags (run bags/generate.py)")
 def test_offline_analysis_writes_riser_fatigue_and_its_own_store(tmp_path):
     from rosbags.highlevel import AnyReader
-    from riser_monitor.bag.offline import offline_fatigue_config
-    from riser_monitor.monitor.chain import MonitorConfig, MonitorPipeline
+    from riser_monitor.monitor.chain import MonitorConfig
     from riser_monitor.monitor.heave import HeaveEstimatorConfig
     from riser_monitor.physics.model.params import RiserParams
     data = (BAGS / MANIFEST["stable"]["file"]).read_bytes()
@@ -29,15 +28,9 @@ def test_offline_analysis_writes_riser_fatigue_and_its_own_store(tmp_path):
     cfg = MonitorConfig(segments=100, stations=11, lookahead="none",
                         estimator=HeaveEstimatorConfig(window_s=20.0), lowest_frequency_rad_s=0.65)
 
-    def analyze():
-        # analyze_bag's own pipeline, built here only to skip the 8 s Airy critical set-down
-        pipe = MonitorPipeline(RiserParams(tension_model="extensible"),
-                               offline_fatigue_config(cfg, out), critical_set_down_m=3.214)
-        try:
-            return analyze_bag(bag, output=out, pipeline=pipe, progress=False,
-                               on_warning=lambda w: None)
-        finally:
-            pipe.close()
+    def analyze(source=bag):
+        return analyze_bag(source, output=out, params=RiserParams(tension_model="extensible"),
+                           config=cfg, progress=False, on_warning=lambda w: None)
 
     s = analyze()
     assert s.fatigue_store == str(out) + ".fatigue.sqlite" and Path(s.fatigue_store).exists()
@@ -53,3 +46,22 @@ def test_offline_analysis_writes_riser_fatigue_and_its_own_store(tmp_path):
     again = analyze()
     assert again.fatigue_max_damage == pytest.approx(s.fatigue_max_damage, rel=1e-12)
     assert not (Path(os.environ["XDG_STATE_HOME"]) / "riser_monitor").exists()
+    # a re-run that fails (a damaged chunk) keeps the earlier store and bag as they were
+    from mcap.reader import make_reader
+
+    from riser_monitor.bag.reader import CorruptBagError
+    store = Path(again.fatigue_store)
+    before = {p: p.read_bytes() for p in (store, out)}
+    with open(BAGS / MANIFEST["stable"]["file"], "rb") as fh:   # (the cut copy has no index)
+        chunk = make_reader(fh).get_summary().chunk_indexes[1]
+    assert chunk.chunk_start_offset + chunk.chunk_length < bag.stat().st_size
+    damaged = tmp_path / "damaged.mcap"
+    raw = bytearray(bag.read_bytes())
+    mid = chunk.chunk_start_offset + chunk.chunk_length // 2
+    raw[mid:mid + 32] = bytes(b ^ 0xFF for b in raw[mid:mid + 32])
+    damaged.write_bytes(bytes(raw))
+    with pytest.raises(CorruptBagError):
+        analyze(damaged)
+    assert {p: p.read_bytes() for p in before} == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
+        [bag.name, damaged.name, out.name, store.name])

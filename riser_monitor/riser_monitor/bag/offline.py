@@ -377,86 +377,96 @@ def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topi
 
     source = "given pipeline"
     own_pipeline = pipeline is None
+    earlier_store = None        # an earlier run's derived store: set aside, restored on failure
     if own_pipeline:
         from riser_monitor.monitor.chain import MonitorPipeline
         params, config, source = resolve_configuration(reader, params, config, riser_overrides,
                                                        use_recorded_config)
-        pipeline = MonitorPipeline(params, offline_fatigue_config(config, output))
+        run_config = offline_fatigue_config(config, output)
+        if run_config is not config:
+            earlier_store = EarlierStore(run_config.fatigue.store_path)
+        try:
+            pipeline = MonitorPipeline(params, run_config)
+        except BaseException:
+            if earlier_store is not None:
+                earlier_store.restore()
+            raise
     from riser_monitor.monitor.config import effective_configuration
 
-    definitions = definitions or DefinitionSource()
+    done = False
     encoder = writer = None
     partial = None              # a single-file output is written beside it, moved on success
-    if output is not None:
-        encoder = make_encoder(definitions)
-        target = Path(output)
-        if target.suffix == ".mcap":
-            partial = target.with_name(target.stem + ".partial.mcap")
-        writer = BagWriter(partial or output, writer_options or WriterOptions(flush_period_s=0),
-                           definitions=definitions, overwrite=True)  # derived data: re-runs replace it
-        for t, ty in OUTPUT_TOPICS.values():
-            writer.add_topic(t, ty, definition=definitions.full_text(ty))
-
-    summary = OfflineSummary(bag=str(bag), heave_topic=topic, truncated=reader.truncated,
-                             output=str(output) if output is not None else "",
-                             configuration_source=source,
-                             configuration=effective_configuration(
-                                 pipeline.params, pipeline.config,
-                                 maps=pipeline.stability.maps_used()))
-    if writer is not None:   # the output bag says how it was judged, as a recording does
-        from riser_monitor.bag.config import METADATA_NAME, to_metadata
-        writer.add_metadata(METADATA_NAME, to_metadata(summary.configuration))
-    total = reader.topics[topic].message_count
-    bar = ProgressBar(total, enabled=progress)
-    t_wall0 = time.perf_counter()
-
-    def handle(outs, log_ns: int):
-        for out in outs:
-            name = type(out).__name__
-            if name == "HeaveEstimate":
-                summary.estimates += 1
-            elif name == "StabilityResult":
-                label = out.regime.name.lower()
-                if label not in summary.map_regimes_seen:
-                    summary.map_regimes_seen.append(label)
-            elif name == "RiserStateSummary":
-                summary.states += 1
-                if not (out.max_bending_stress_pa <= summary.max_stress_pa):  # NaN-safe max
-                    summary.max_stress_pa = float(out.max_bending_stress_pa)
-                    summary.max_stress_s = float(out.stamp_s)
-                    summary.max_stress_depth_m = float(out.max_bending_stress_depth_m)
-            elif name == "FatigueSummary":
-                summary.fatigue_max_damage = float(out.max_damage)
-                summary.fatigue_worst_depth_m = float(out.worst_depth_m)
-                summary.fatigue_store = out.store_path
-            elif name == "AlarmOutput":
-                summary.alarms += 1
-                level, regime = int(out.level), int(out.regime)
-                summary.levels.append((float(out.stamp_s), level, regime))
-                label = out.regime.name.lower()
-                if label not in summary.regimes_seen:
-                    summary.regimes_seen.append(label)
-                if summary.alarms == 1 or \
-                        SEVERITY.get(level, 0) > SEVERITY.get(summary.worst_level_value, 0):
-                    summary.worst_level_value = level
-                    summary.worst_level = LEVEL_NAMES.get(level, str(level))
-                    summary.worst_level_first_s = float(out.stamp_s)
-                    summary.worst_regime = label
-                    summary.worst_reason = out.reason
-                summary.final_level = LEVEL_NAMES.get(level, str(level))
-                summary.final_regime = label
-            if writer is not None:
-                enc = encoder.encode(out)
-                if enc is not None:
-                    writer.write(enc[0], enc[2], log_time_ns=log_ns)
-
-    def samples():
-        yield first, msg0
-        for m in messages:
-            yield m, decode(m.data)
-
-    done = False
+    bar = None
     try:
+        definitions = definitions or DefinitionSource()
+        if output is not None:
+            encoder = make_encoder(definitions)
+            target = Path(output)
+            if target.suffix == ".mcap":
+                partial = target.with_name(target.stem + ".partial.mcap")
+            writer = BagWriter(partial or output, writer_options or WriterOptions(flush_period_s=0),
+                               definitions=definitions, overwrite=True)  # derived data: re-runs replace it
+            for t, ty in OUTPUT_TOPICS.values():
+                writer.add_topic(t, ty, definition=definitions.full_text(ty))
+
+        summary = OfflineSummary(bag=str(bag), heave_topic=topic, truncated=reader.truncated,
+                                 output=str(output) if output is not None else "",
+                                 configuration_source=source,
+                                 configuration=effective_configuration(
+                                     pipeline.params, pipeline.config,
+                                     maps=pipeline.stability.maps_used()))
+        if writer is not None:   # the output bag says how it was judged, as a recording does
+            from riser_monitor.bag.config import METADATA_NAME, to_metadata
+            writer.add_metadata(METADATA_NAME, to_metadata(summary.configuration))
+        total = reader.topics[topic].message_count
+        bar = ProgressBar(total, enabled=progress)
+        t_wall0 = time.perf_counter()
+
+        def handle(outs, log_ns: int):
+            for out in outs:
+                name = type(out).__name__
+                if name == "HeaveEstimate":
+                    summary.estimates += 1
+                elif name == "StabilityResult":
+                    label = out.regime.name.lower()
+                    if label not in summary.map_regimes_seen:
+                        summary.map_regimes_seen.append(label)
+                elif name == "RiserStateSummary":
+                    summary.states += 1
+                    if not (out.max_bending_stress_pa <= summary.max_stress_pa):  # NaN-safe max
+                        summary.max_stress_pa = float(out.max_bending_stress_pa)
+                        summary.max_stress_s = float(out.stamp_s)
+                        summary.max_stress_depth_m = float(out.max_bending_stress_depth_m)
+                elif name == "FatigueSummary":
+                    summary.fatigue_max_damage = float(out.max_damage)
+                    summary.fatigue_worst_depth_m = float(out.worst_depth_m)
+                    summary.fatigue_store = out.store_path
+                elif name == "AlarmOutput":
+                    summary.alarms += 1
+                    level, regime = int(out.level), int(out.regime)
+                    summary.levels.append((float(out.stamp_s), level, regime))
+                    label = out.regime.name.lower()
+                    if label not in summary.regimes_seen:
+                        summary.regimes_seen.append(label)
+                    if summary.alarms == 1 or \
+                            SEVERITY.get(level, 0) > SEVERITY.get(summary.worst_level_value, 0):
+                        summary.worst_level_value = level
+                        summary.worst_level = LEVEL_NAMES.get(level, str(level))
+                        summary.worst_level_first_s = float(out.stamp_s)
+                        summary.worst_regime = label
+                        summary.worst_reason = out.reason
+                    summary.final_level = LEVEL_NAMES.get(level, str(level))
+                    summary.final_regime = label
+                if writer is not None:
+                    enc = encoder.encode(out)
+                    if enc is not None:
+                        writer.write(enc[0], enc[2], log_time_ns=log_ns)
+
+        def samples():
+            yield first, msg0
+            for m in messages:
+                yield m, decode(m.data)
+
         for m, msg in samples():
             t = stamp_seconds(msg.header)
             if summary.samples == 0:
@@ -469,9 +479,14 @@ def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topi
         done = True
     finally:
         if own_pipeline:
-            pipeline.close()
-        summary.wall_s = time.perf_counter() - t_wall0
-        bar.close(summary.samples, summary.duration_s)
+            try:
+                pipeline.close()
+            finally:
+                if earlier_store is not None:
+                    earlier_store.commit() if done else earlier_store.restore()
+        if bar is not None:
+            summary.wall_s = time.perf_counter() - t_wall0
+            bar.close(summary.samples, summary.duration_s)
         if writer is not None:
             writer.close()
             if partial is not None:    # a failed run (a damaged chunk) keeps the earlier output
@@ -486,16 +501,52 @@ def offline_fatigue_config(config, output):
     """The offline analysis counts fatigue into a store of its own, unless the configuration
     names one (``fatigue.store_path`` other than the default ``:memory:``):
     ``<output>.fatigue.sqlite`` beside the output bag (derived data: replaced on a re-run, like
-    the bag), else in memory (not kept).  Never the live monitor's store by default."""
+    the bag), else in memory (not kept).  Never the live monitor's store by default.
+
+    Returns ``config`` itself when it keeps its own store.  The path is only named here; an
+    earlier run's store there is the caller's to set aside (:class:`EarlierStore`), as
+    :func:`analyze_bag` does, so that a failed re-run keeps it."""
     from riser_monitor.monitor.fatigue_store import MEMORY
     fat = config.fatigue
     if not fat.enabled or fat.store_path != MEMORY or output is None:
         return config           # told otherwise, or nothing to keep it beside (in memory)
-    if output is not None:
-        path = str(output) + ".fatigue.sqlite"
-        for suffix in ("", "-wal", "-shm"):
-            Path(path + suffix).unlink(missing_ok=True)
+    path = str(output) + ".fatigue.sqlite"
     return dataclasses.replace(config, fatigue=dataclasses.replace(fat, store_path=path))
+
+
+class EarlierStore:
+    """An earlier offline run's SQLite store (with its ``-wal``/``-shm`` files), moved aside to
+    ``<path>.previous`` so that this run counts from zero, and put back if this run fails:
+    a re-run replaces its derived data only when it completes, like the output bag."""
+
+    SUFFIXES = ("", "-wal", "-shm")
+
+    def __init__(self, path: str):
+        self.path = str(path)
+        self.aside = self.path + ".previous"
+        self._drop(self.aside)                   # a leftover of a run that was killed
+        self.moved = []
+        for suffix in self.SUFFIXES:
+            if os.path.lexists(self.path + suffix):
+                os.replace(self.path + suffix, self.aside + suffix)
+                self.moved.append(suffix)
+
+    @classmethod
+    def _drop(cls, path: str) -> None:
+        for suffix in cls.SUFFIXES:
+            Path(path + suffix).unlink(missing_ok=True)
+
+    def commit(self) -> None:
+        """This run completed: the earlier store is gone."""
+        self._drop(self.aside)
+        self.moved = []
+
+    def restore(self) -> None:
+        """This run failed: its partial store is removed and the earlier one put back."""
+        self._drop(self.path)
+        for suffix in self.moved:
+            os.replace(self.aside + suffix, self.path + suffix)
+        self.moved = []
 
 
 def verdict_at(levels: Iterable[tuple[float, int, int]], t_s: float) -> tuple[int, int] | None:
