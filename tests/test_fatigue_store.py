@@ -104,6 +104,38 @@ def test_corrupt_store_is_a_clear_error_and_is_never_reset(tmp_path):
     assert text.read_text() == "not a database\n" * 100
 
 
+def test_another_sqlite_file_or_a_store_missing_its_rows_is_refused_and_left_as_it_was(tmp_path):
+    import shutil
+    import sqlite3
+    foreign = tmp_path / "foreign.db"
+    db = sqlite3.connect(foreign)
+    db.execute("CREATE TABLE foo (x)")
+    db.execute("INSERT INTO foo VALUES (1)")
+    db.commit()
+    db.close()
+    before = foreign.read_bytes()
+    with pytest.raises(FatigueStoreError, match="not a fatigue store.*left untouched"):
+        fw.open_counter(str(foreign))
+    assert foreign.read_bytes() == before         # not even switched to WAL
+    good = tmp_path / "good.sqlite"
+    c = fw.open_counter(str(good))
+    fw.run(c, 60.0)
+    c.close()
+    for name, sql, words in (("no_bank.sqlite", "DELETE FROM bank", "bank row is missing"),
+                             ("no_progress.sqlite", "DELETE FROM progress",
+                              "progress row is missing"),
+                             ("bad_meta.sqlite", "UPDATE meta SET value = '{' WHERE key = 'hotspots'",
+                              "settings do not read")):
+        store = tmp_path / name
+        shutil.copy(good, store)
+        db = sqlite3.connect(store)
+        db.execute(sql)
+        db.commit()
+        db.close()
+        with pytest.raises(FatigueStoreError, match=f"{name}.*{words}.*left untouched"):
+            fw.open_counter(str(store))
+
+
 def test_a_store_in_use_by_another_counter_is_refused(tmp_path):
     store = str(tmp_path / "busy.sqlite")
     first = fw.open_counter(store)

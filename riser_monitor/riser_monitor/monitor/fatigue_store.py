@@ -105,6 +105,12 @@ class FatigueStore:
         try:
             self.db = sqlite3.connect(self.path, isolation_level=None, timeout=0.5)
             self.db.execute("PRAGMA locking_mode = EXCLUSIVE")
+            # read before anything is written (the journal mode is written into the header):
+            # a file that is not a fatigue store is refused exactly as it was
+            tables = {r[0] for r in self.db.execute(
+                "SELECT name FROM sqlite_master WHERE type = 'table'")}
+            if existed and tables and tables not in _TABLES.values():
+                raise sqlite3.DatabaseError(f"not a fatigue store (tables {sorted(tables)})")
             if self.path != MEMORY:
                 mode = self.db.execute("PRAGMA journal_mode = WAL").fetchone()[0]
                 if str(mode).lower() != "wal":
@@ -114,10 +120,6 @@ class FatigueStore:
             check = self.db.execute("PRAGMA quick_check").fetchone()[0]
             if check != "ok":
                 raise sqlite3.DatabaseError(f"integrity check: {check}")
-            tables = {r[0] for r in self.db.execute(
-                "SELECT name FROM sqlite_master WHERE type = 'table'")}
-            if existed and tables and tables not in _TABLES.values():
-                raise sqlite3.DatabaseError(f"not a fatigue store (tables {sorted(tables)})")
             if not existed or not tables:
                 self._create(depths_m)
             self.db.execute("COMMIT")
@@ -195,7 +197,13 @@ class FatigueStore:
         self.meta["schema_version"] = SCHEMA_VERSION
 
     def _check_identity(self) -> None:
-        meta = {k: json.loads(v) for k, v in self.db.execute("SELECT key, value FROM meta")}
+        try:
+            meta = {k: json.loads(v) for k, v in self.db.execute("SELECT key, value FROM meta")}
+        except (ValueError, TypeError, sqlite3.Error) as exc:
+            self.close()
+            raise FatigueStoreError(f"fatigue store {self.path!r}: its settings do not read "
+                                    f"({type(exc).__name__}: {exc}; corrupt); it was left "
+                                    "untouched") from None
         if meta.get("schema_version") not in _TABLES:
             raise FatigueStoreError(f"fatigue store {self.path!r} has schema "
                                     f"{meta.get('schema_version')!r}, expected {SCHEMA_VERSION}")
@@ -218,8 +226,14 @@ class FatigueStore:
         arrays), last values, trends (n,), last_stamp_s, counted_s."""
         row = self.db.execute("SELECT damage, cycles, histograms, residue_sizes, residues, "
                               "last_values, trends FROM bank WHERE id = 1").fetchone()
-        last_stamp, counted = self.db.execute(
+        progress = self.db.execute(
             "SELECT last_stamp_s, counted_s FROM progress WHERE id = 1").fetchone()
+        if row is None or progress is None:
+            raise FatigueStoreError(
+                f"fatigue store {self.path!r}: its {'bank' if row is None else 'progress'} row "
+                "is missing (corrupt); it was left untouched: move it away to start counting "
+                "anew, or restore a copy")
+        last_stamp, counted = progress
         n = self.hotspots
         damage, cycles, hist, last = (_floats(row[i]) for i in (0, 1, 2, 5))
         sizes, trends = _int_array(row[3]), _int_array(row[6])
