@@ -33,6 +33,16 @@ def test_offline_analysis_writes_riser_fatigue_and_its_own_store(tmp_path):
                            config=cfg, progress=False, on_warning=lambda w: None)
 
     s = analyze()
+    # the summary is of everything counted: the last stretch (less than one count period) too,
+    # so counting once at the end gives the same damage as every 60 s
+    import dataclasses
+    once = dataclasses.replace(cfg, fatigue=dataclasses.replace(cfg.fatigue, count_period_s=1e6))
+    at_end = analyze_bag(bag, output=tmp_path / "once.mcap",
+                         params=RiserParams(tension_model="extensible"), config=once,
+                         progress=False, on_warning=lambda w: None)
+    assert at_end.fatigue_max_damage == pytest.approx(s.fatigue_max_damage, rel=1e-9)
+    (tmp_path / "once.mcap").unlink()
+    Path(at_end.fatigue_store).unlink()
     assert s.fatigue_store == str(out) + ".fatigue.sqlite" and Path(s.fatigue_store).exists()
     assert s.fatigue_max_damage > 0
     with AnyReader([out]) as ar:

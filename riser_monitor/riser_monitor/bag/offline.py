@@ -467,7 +467,9 @@ def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topi
             for m in messages:
                 yield m, decode(m.data)
 
+        log_ns = first.log_time_ns
         for m, msg in samples():
+            log_ns = m.log_time_ns
             t = stamp_seconds(msg.header)
             if summary.samples == 0:
                 summary.data_start_s = t
@@ -476,6 +478,7 @@ def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topi
             handle(pipeline.push_heave(t, float(msg.point.z)), m.log_time_ns)
             if progress and summary.samples % 64 == 0:
                 bar.update(summary.samples, summary.data_end_s - summary.data_start_s)
+        handle(pipeline.finish(), log_ns)   # the fatigue of the last stretch, as the store has it
         done = True
     finally:
         if own_pipeline:

@@ -475,6 +475,12 @@ class SimulatorStage:
         out, self._fatigue_out = self._fatigue_out, None
         return out
 
+    def finish(self) -> FatigueSummary | None:
+        """The fatigue summary of everything simulated, at the end of the data (None if the
+        last one already says it, or without fatigue)."""
+        self._fatigue_out = None
+        return None if self.fatigue is None else self.fatigue.finish()
+
     def close(self) -> None:
         """Count and commit the fatigue of what was simulated; close the store."""
         if self.fatigue is not None:
@@ -620,6 +626,16 @@ class MonitorPipeline:
         alarm = self.alarm.update(est.stamp_s if now_s is None else now_s)
         self.latest_alarm = alarm
         out.append(alarm)
+        return out
+
+    def finish(self) -> list:
+        """The end of the data: the outputs still owed (the fatigue summary of the last
+        stretch, which would otherwise wait for the next count period), in causal order."""
+        out: list = []
+        fat = self.simulator.finish() if self.simulator is not None else None
+        if fat is not None:
+            self.alarm.on_fatigue(fat)
+            out.append(fat)
         return out
 
     def close(self) -> None:

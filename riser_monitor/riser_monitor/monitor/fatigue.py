@@ -484,6 +484,20 @@ class FatigueStage:
             remaining_life_years=remaining, counted_time_s=c.counted_s,
             store_path=self.store_path)
 
+    def finish(self) -> FatigueSummary | None:
+        """At the end of the data: count what is recorded and return the summary of everything
+        counted, or None when nothing was counted since the last summary.  Without it the last
+        summary would lag the store by up to ``count_period_s`` of data."""
+        self.flush_record()
+        if not math.isfinite(self.counter.last_stamp_s):
+            return None
+        last = self.latest
+        if last is not None and last.stamp_s == self.counter.last_stamp_s \
+                and last.counted_time_s == self.counter.counted_s:
+            return None
+        self.latest = self.summary()
+        return self.latest
+
     def close(self) -> None:
         self.flush_record()
         self.counter.close()

@@ -126,7 +126,13 @@ class SimulatorNode(ManagedNode):
 
     def release(self) -> None:
         """Count and commit the fatigue simulated so far, close the store (cleanup, shutdown,
-        destroy)."""
+        destroy); the last stretch's fatigue summary is published first where it can be."""
+        try:
+            fat = self.sim.finish()
+            if fat is not None:
+                self.fatigue_pub.publish(conversions.fatigue_to_msg(fat, self.frame_id))
+        except Exception as exc:   # (the context may already be down at shutdown)
+            self.get_logger().debug(f"last fatigue summary not published: {exc}")
         try:
             self.sim.close()
         except Exception as exc:   # never lose the node's shutdown over the store
