@@ -142,3 +142,14 @@ def test_cli_serial_run_writes_a_loadable_map_and_its_plot(tmp_path, capsys):
     m = load_sea_map(P, path=out)
     assert m.complete and m.metadata["realizations"] == 2 and m.metadata["spectrum_family"] == "jonswap"
     assert list(tmp_path.glob("seamap_*.png"))
+
+
+def test_cli_refuses_a_directory_as_out_before_any_cell_and_leaves_nothing(tmp_path, capsys):
+    d = tmp_path / "maps"
+    d.mkdir()
+    for given in (str(d), str(d) + "/", str(tmp_path / "new_dir") + "/"):
+        with pytest.raises(SystemExit) as exc:
+            _analysis(capsys, "--scheduler", "none", "--out", given, "--n-hs", "2", "--n-tp", "2")
+        assert exc.value.code == 2
+        assert "is a directory; name the map's .nc file" in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["maps"] and not list(d.iterdir())

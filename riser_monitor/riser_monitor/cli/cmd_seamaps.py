@@ -113,7 +113,10 @@ def run(parser, args) -> int:
         except ValueError as exc:
             parser.error(str(exc))
     paths = [Path(p) for p in args.out] if args.out else [sm.default_map_path(c) for c in configs]
-    for path in paths:          # before the first cell, not after it
+    for given, path in zip(args.out or [None] * len(paths), paths):   # before the first cell
+        if path.is_dir() or (given is not None and given.endswith(("/", "\\"))):
+            parser.error(f"--out {str(given or path)!r} is a directory; name the map's .nc file "
+                         "(e.g. DIR/seamap.nc)")
         common.ensure_dir(parser, "--out", path.parent)
     try:
         client, cluster = connect(args.scheduler, args.workers, args.connect_timeout)
