@@ -45,3 +45,15 @@ def test_sea_damage_map_is_reproducible_from_its_seed_and_brackets_its_mean():
     assert np.all(a.variables["damage_per_hour_ci_low"] <= d)
     assert np.all(d <= a.variables["damage_per_hour_ci_high"])
     assert np.all(d[1] > d[0])                                         # higher seas, more damage
+
+
+def test_maps_of_other_fatigue_settings_are_other_files_never_the_shipped_ones():
+    from riser_monitor.maps.damage_maps import MAP_DIR, default_map_path
+    shipped = {p.name for p in MAP_DIR.glob("*damage_rate_*.nc")}
+    assert shipped, "the shipped damage maps"
+    for kind in ("damage_rate", "sea_damage_rate"):
+        assert default_map_path(kind, EXT, 200).name in shipped          # D-cp, SCF 1
+        for other in (FatigueConfig(sn_curve="F1-cp"), FatigueConfig(scf=1.5)):
+            assert default_map_path(kind, EXT, 200, other).name not in shipped
+    assert default_map_path("damage_rate", EXT, 200, FatigueConfig(sn_curve="F1-cp", scf=1.5)).name \
+        == f"damage_rate_extensible_S200_{EXT.fingerprint()}_F1-cp_scf1.5.nc"

@@ -90,17 +90,19 @@ def run(parser, args) -> int:
     common.ensure_dir(parser, "--out-dir", args.out_dir)
     if harmonic:
         grid = dm.harmonic_damage_map(params, om, am, config, workers=args.workers)
-        path = grid.save(out_dir / dm.default_map_path("damage_rate", params, args.segments).name)
+        path = grid.save(out_dir / dm.default_map_path("damage_rate", params, args.segments,
+                                                       fatigue).name)
         written["harmonic"] = str(path)
         if not args.no_plots:
-            plots.append(str(dm.plot_damage_map(grid, Path(args.img_dir) / f"fatigue_damage_rate_{params.tension_model}.png")))
+            plots.append(str(dm.plot_damage_map(grid, Path(args.img_dir) / f"fatigue_damage_rate_{params.tension_model}{dm.fatigue_tag(fatigue)}.png")))
     if sea:
         grid = dm.sea_damage_map(params, hs, tp, realizations=args.realizations, horizon_s=args.horizon,
                                  config=config, seed=args.seed, workers=args.workers)
-        path = grid.save(out_dir / dm.default_map_path("sea_damage_rate", params, args.segments).name)
+        path = grid.save(out_dir / dm.default_map_path("sea_damage_rate", params, args.segments,
+                                                       fatigue).name)
         written["sea"] = str(path)
         if not args.no_plots:
-            plots.append(str(dm.plot_damage_map(grid, Path(args.img_dir) / f"fatigue_sea_damage_rate_{params.tension_model}.png")))
+            plots.append(str(dm.plot_damage_map(grid, Path(args.img_dir) / f"fatigue_sea_damage_rate_{params.tension_model}{dm.fatigue_tag(fatigue)}.png")))
     common.emit({"maps": written, "plots": plots}, args.json,
                 text="\n".join([f"map  {v}" for v in written.values()] + [f"plot {p}" for p in plots]))
     return 0

@@ -316,9 +316,21 @@ def sea_damage_map(params: RiserParams, hs_grid, tp_grid, *, realizations: int =
                    axis_long_names=("significant heave height H_s", "peak period T_p"))
 
 
-def default_map_path(kind: str, params: RiserParams, segments: int) -> Path:
-    """data/maps/<kind>_<tension model>_S<S>_<fingerprint>.nc"""
-    return MAP_DIR / f"{kind}_{params.tension_model}_S{segments}_{params.fingerprint()}.nc"
+def fatigue_tag(fatigue=None) -> str:
+    """'' for the default S-N curve and SCF (the shipped maps' names), else
+    '_<curve>_scf<SCF>': maps of other fatigue settings are other files, never the shipped ones."""
+    from ..monitor.fatigue import FatigueConfig
+    default, f = FatigueConfig(), fatigue or FatigueConfig()
+    if f.sn_curve == default.sn_curve and float(f.scf) == float(default.scf):
+        return ""
+    return f"_{f.sn_curve}_scf{float(f.scf):g}"
+
+
+def default_map_path(kind: str, params: RiserParams, segments: int, fatigue=None) -> Path:
+    """data/maps/<kind>_<tension model>_S<S>_<fingerprint>[_<curve>_scf<SCF>].nc (the suffix
+    only for other than the default S-N curve and SCF, :func:`fatigue_tag`)"""
+    return MAP_DIR / (f"{kind}_{params.tension_model}_S{segments}_{params.fingerprint()}"
+                      f"{fatigue_tag(fatigue)}.nc")
 
 
 def plot_damage_map(grid: GridMap, out_png) -> Path:
