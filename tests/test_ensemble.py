@@ -76,6 +76,8 @@ def test_interval_formulas_agree_with_closed_forms():
     z2 = 1.959963984540054**2
     lo, hi = wilson_interval(0, 10)
     assert lo == 0.0 and hi == pytest.approx(z2 / (10 + z2), rel=1e-12)
+    for n in range(1, 60):                  # exactly 0 and 1 at the ends, not 5.6e-17 (n = 3)
+        assert wilson_interval(0, n)[0] == 0.0 and wilson_interval(n, n)[1] == 1.0
     lo, hi = clopper_pearson_interval(0, 10)
     assert lo == 0.0 and hi == pytest.approx(1.0 - 0.025 ** (1 / 10), rel=1e-10)
     lo, hi = clopper_pearson_interval(10, 10)

@@ -149,6 +149,18 @@ def test_flat_record_is_not_valid():
     assert not ss.valid and "flat" in ss.reason
 
 
+def test_a_record_with_a_nan_or_inf_sample_is_refused_saying_so_not_called_flat():
+    import warnings
+    t, h = record(IrregularHeave(hs_m=6.0, tp_s=12.0, seed=6), duration_s=600.0)
+    for bad in (math.nan, math.inf):
+        hb = h.copy()
+        hb[100] = bad
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")               # no numpy RuntimeWarning either
+            ss = estimate_sea_state(t, hb, CFG)
+        assert not ss.valid and "1 samples not finite" in ss.reason
+
+
 def _stage_run(src, duration_s, cfg=None, period_s=10.0):
     """Feed a SeaStateStage as the chain does, with a minimal trend estimate per update."""
     from riser_monitor.monitor.heave import HeaveEstimatorConfig, HeaveWindow

@@ -848,6 +848,10 @@ def estimate_sea_state(t: np.ndarray, h: np.ndarray, cfg: SeaStateConfig, *,
 
     if n < 16:
         return invalid(f"{n} samples in the record")
+    if not (np.isfinite(t).all() and np.isfinite(h).all()):
+        # (the chain screens samples first; a direct caller is told, not shown a flat record)
+        return invalid(f"{int(np.count_nonzero(~(np.isfinite(t) & np.isfinite(h))))} samples "
+                       "not finite (NaN or inf in t or h); screen the record first")
     tr = t - t[-1]
     span = float(-tr[0])
     if span < cfg.min_record_s:

@@ -459,14 +459,16 @@ def run_realization(setup: EnsembleSetup, realization: int) -> RealizationResult
 # ensemble statistics
 # ---------------------------------------------------------------------------------------
 def wilson_interval(count: int, n: int, confidence: float = CONFIDENCE) -> tuple[float, float]:
-    """Wilson score interval for a binomial proportion (Wilson 1927)."""
+    """Wilson score interval for a binomial proportion (Wilson 1927).  Its bounds are exactly
+    0 for count = 0 and 1 for count = n (centre - half is 0 there only up to rounding)."""
     _binomial_args(count, n, confidence)
     z = float(norm.ppf(0.5 + 0.5 * confidence))
     p = count / n
     den = 1.0 + z * z / n
     centre = (p + z * z / (2 * n)) / den
     half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
-    return max(0.0, centre - half), min(1.0, centre + half)
+    return (0.0 if count == 0 else max(0.0, centre - half),
+            1.0 if count == n else min(1.0, centre + half))
 
 
 def clopper_pearson_interval(count: int, n: int, confidence: float = CONFIDENCE) -> tuple[float, float]:
