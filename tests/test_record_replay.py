@@ -181,6 +181,8 @@ def test_recorder_process_finishes_on_sigterm_and_keeps_flushed_chunks_on_sigkil
         assert proc.returncode == 0 and not r.truncated and not r.warnings
         with AnyReader([out]) as ar:
             assert ar.message_count == 30
+        text = (tmp_path / "record.log").read_text()   # the closing line, after the context
+        assert "closed: 30 messages in 1 file(s)" in text and "rosout" not in text, text[-2000:]
     else:
         assert r.truncated and "truncated" in r.warnings[0]
 

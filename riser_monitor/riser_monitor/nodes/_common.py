@@ -490,6 +490,18 @@ def run_nodes(factory, args=None, *, multithreaded=False, on_start=None,
     return 0
 
 
+def log_at_shutdown(node, level: str, text: str) -> None:
+    """Log from a node that may outlive its context (Ctrl-C shuts the context down before the
+    nodes are destroyed): through its logger while the context is valid, else the same console
+    line on stderr, instead of rcl's "Failed to publish log message to rosout"."""
+    if node.context.ok():
+        getattr(node.get_logger(), level)(text)
+        return
+    import time
+    print(f"[{level.upper()}] [{time.time():.9f}] [{node.get_name()}]: {text}", file=sys.stderr,
+          flush=True)
+
+
 def finite_or_nan(x) -> float:
     x = float(x)
     return x if math.isfinite(x) else math.nan

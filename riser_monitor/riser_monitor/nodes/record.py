@@ -336,13 +336,15 @@ class RecorderNode(Node):
             w, self.writer = self.writer, None
             if w is None:
                 return
+            from ._common import log_at_shutdown
             try:
                 w.close()
-                self.get_logger().info(f"bag {w.path} closed: {w.message_count} messages "
-                                       f"in {len(w.files)} file(s)")
+                log_at_shutdown(self, "info", f"bag {w.path} closed: {w.message_count} messages "
+                                              f"in {len(w.files)} file(s)")
             except OSError as exc:
                 w.abort()
-                self.get_logger().error(f"closing {w.path} failed: {exc}; the file reads as truncated")
+                log_at_shutdown(self, "error",
+                                f"closing {w.path} failed: {exc}; the file reads as truncated")
 
     def destroy_node(self):
         self.close()
