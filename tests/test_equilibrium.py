@@ -210,3 +210,56 @@ def test_extensible_train_that_lasts_with_the_fourth_order_operator_is_reported_
     sim.reset_peaks()
     sim.advance(1000.0, h)
     assert r.max_deflection_m == pytest.approx(sim.peak_deflection_m, rel=0.02)
+
+
+def _period_two_scatter(n, rel):
+    """1 + rel (-1)^k: the most irregular envelope (it turns at every window), mean 1."""
+    return 1.0 + rel * (-1.0) ** np.arange(float(n))
+
+
+def _block_statistics(peaks, per_block, blocks=3):
+    """(spread of the block means / the largest, pooled within-block relative std s_w), computed
+    here from the definition (docs/physics-nonlinear.md section 6)."""
+    tail = np.asarray(peaks[-per_block * blocks:], dtype=float).reshape(blocks, per_block)
+    means = tail.mean(axis=1)
+    s_w = np.sqrt(np.mean(tail.var(axis=1, ddof=1))) / means.max()
+    return (means.max() - means.min()) / means.max(), s_w
+
+
+def test_a_drift_hidden_in_scatter_is_not_settled_although_the_block_means_agree():
+    """Section 6: an irregular envelope gets the noise allowance only with no significant linear
+    trend.  10 % period-2 scatter on a drift of 0.43 % per window (13 % over the span of 3 blocks
+    of 10 windows): the block means agree within the allowance 2 s_w sqrt(2/10), but the
+    least-squares slope is 2.3 standard errors and 13 % of the level over the span (> 2 and
+    > 1 %): not settled.  Without the drift the same scatter settles."""
+    from riser_monitor.physics.nonlinear.equilibrium import envelope_settled, envelope_trend, irregular_sequence
+    kw = dict(window_s=60.0, span_s=1800.0, rtol=0.01)          # 3 blocks of 10 windows
+    drifting = _period_two_scatter(31, 0.10) + 0.0043 * (np.arange(31.0) - 15.0)
+    spread, s_w = _block_statistics(drifting, 10)
+    slope, se = envelope_trend(drifting[-30:])
+    assert irregular_sequence(drifting[-30:])
+    assert spread < 0.9 * 2.0 * s_w * np.sqrt(2.0 / 10)           # the blocks alone would pass
+    assert slope > 2.2 * se and 30 * slope > 0.1 * np.max(drifting[-30:])
+    assert not envelope_settled(drifting, **kw)[0]
+    assert envelope_settled(_period_two_scatter(31, 0.10), **kw)[0]
+
+
+@pytest.mark.parametrize("offset, settled", [(0.07, True), (0.14, False)])
+def test_noise_allowance_is_two_standard_errors_of_a_difference_of_block_means(offset, settled):
+    """Section 6: block means of n_b windows with relative scatter s_w differ by a standard error
+    s_w sqrt(2/n_b); the allowance is z = 2 of them, no more.  10 % period-2 scatter (3 blocks of
+    10 windows, no trend) with the middle block raised: by 0.74 of the allowance it settles, by
+    1.49 of it (within twice the allowance) it does not; the tolerance returned is
+    2 s_w sqrt(2/10) computed here."""
+    from riser_monitor.physics.nonlinear.equilibrium import envelope_settled, envelope_trend
+    peaks = _period_two_scatter(31, 0.10)
+    peaks[11:21] += offset                                        # the middle block of the last 30
+    spread, s_w = _block_statistics(peaks, 10)
+    allowance = 2.0 * s_w * np.sqrt(2.0 / 10)
+    slope, se = envelope_trend(peaks[-30:])
+    assert abs(slope) < 0.5 * se                                  # no trend: only the allowance decides
+    assert (0.7 < spread / allowance < 0.8) if settled else (1.4 < spread / allowance < 1.6)
+    ok, spread_f, tol = envelope_settled(peaks, window_s=60.0, span_s=1800.0, rtol=0.01)
+    assert ok is settled
+    assert spread_f == pytest.approx(spread, rel=1e-12)
+    assert tol == pytest.approx(allowance, rel=1e-12)

@@ -162,6 +162,37 @@ def test_exact_drag_flow_matches_the_ode():
         assert closed == pytest.approx(sol.y[0, -1], rel=1e-9)
 
 
+@pytest.mark.parametrize("scheme, force", SCHEMES_WITH_FORCE)
+def test_energy_lost_in_free_decay_is_the_work_of_eq1_drag_with_table1_coefficients(scheme, force):
+    """Eq. (1) without heave: d/dt [sum M v^2/2 + w.K w/2] dz = -sum (mu A1 v^2 + rho_f D_o A2/2 |v|^3) dz,
+    M the mass per length with added mass (Table 1), the coefficients computed here from the
+    riser's fields.  Free decay from the eq. (20) shape, S = 100, 10 s, every step observed: the
+    energy lost (58 % of the initial energy; 2/3 of it by the quadratic term) equals the drag work
+    (trapezoidal in time) within 1e-3 (measured 1.1e-4 / 1.5e-4, the O(dt^2) of the scheme).
+    The potential energy is -w.a(w)/2 with the readable force, tested against the closed form."""
+    M = P.mass_per_length_kg_m
+    c = P.water_viscosity_pa_s * P.a1 / M                                      # [1/s]
+    q = 0.5 * P.water_density_kg_m3 * P.outer_diameter_m * P.a2 / M            # [1/m]
+    sim = RiserSimulator(P, 100, scheme=scheme)
+    assert sim.disc.lin_damp == pytest.approx(c, rel=1e-12)
+    assert sim.disc.quad_damp == pytest.approx(q, rel=1e-12)
+    t_static = sim.disc.tension_half_n(np.zeros(0), 0.0)
+    t, energy, power = [], [], []
+
+    def observe(s):          # per unit M dz
+        w, v = s.deflection_m, s.velocity_m_s
+        t.append(s.time_s)
+        energy.append(0.5 * np.dot(v, v) - 0.5 * np.dot(w, force(s.disc, w, t_static)))
+        power.append((c * np.sum(v**2), q * np.sum(np.abs(v) ** 3)))
+
+    observe(sim)
+    sim.advance(10.0, 0.0, observer=observe, observe_every_s=sim.dt_s)
+    lost = energy[0] - energy[-1]
+    work_lin, work_quad = np.trapezoid(np.array(power), np.array(t), axis=0)
+    assert work_lin + work_quad == pytest.approx(lost, rel=1e-3)
+    assert lost > 0.5 * energy[0] and work_quad > 0.6 * lost          # the quadratic drag matters
+
+
 def test_chunked_advances_equal_one_long_advance():
     h = harmonic(4.5, 1.5)
     a = RiserSimulator(P, 200)
@@ -203,15 +234,24 @@ def test_measured_heave_samples_and_callable_give_the_same_answer():
 
 
 def test_validity_flag_is_sticky_and_the_simulator_stays_usable():
-    """(dw/dz)^2 > 0.2 (section 4.1) flags the run; the run goes on, no display value is substituted."""
+    """(dw/dz)^2 > 0.2 (section 4.1) flags the run; the run goes on, no display value is substituted
+    (the paper's 7.5 m and 5e8 Pa): the peaks are the largest |w| and |sigma_b| (eq. 21) of the
+    states visited (observed at every step, equal to rounding)."""
     sim = RiserSimulator(P, 200)
     h = harmonic(5.0, 0.3)
+    visited = [np.max(np.abs(sim.deflection_m)), np.max(np.abs(sim.bending_stress_pa))]
+
+    def observe(s):
+        visited[0] = max(visited[0], np.max(np.abs(s.deflection_m)))
+        visited[1] = max(visited[1], np.max(np.abs(s.bending_stress_pa)))
+
     while not sim.validity_exceeded and sim.time_s < 600:
-        sim.advance(5.0, h)
+        sim.advance(5.0, h, observer=observe, observe_every_s=sim.dt_s)
     assert sim.validity_exceeded
     assert sim.peak_slope_squared > 0.2
     peak = sim.peak_deflection_m
-    assert peak != 7.5 and sim.peak_bending_stress_pa != 5e8
+    assert peak == pytest.approx(visited[0], rel=1e-12)
+    assert sim.peak_bending_stress_pa == pytest.approx(visited[1], rel=1e-12)
     sim.reset_peaks()
     sim.advance(300.0, 0.0)            # heave stops: the riser calms down, the flag stays
     assert sim.validity_exceeded
@@ -229,6 +269,41 @@ def test_initial_condition_is_eq20_and_stress_is_eq21():
     exact = -P.youngs_modulus_pa * 0.01 * P.length_m * kk**2 * np.sin(kk * z) * P.outer_diameter_m / 2
     np.testing.assert_allclose(sim.bending_stress_pa, exact, rtol=0, atol=1e-5 * np.max(abs(exact)))
     assert sim.bending_stress_pa[0] == 0.0 and sim.bending_stress_pa[-1] == 0.0
+
+
+@pytest.mark.parametrize("scheme", ["verlet4", "verlet"])
+def test_peak_bending_stress_is_the_largest_eq21_stress_of_the_states_visited(scheme):
+    """The peak stress (what maps, alarms and EquilibriumResult report) is eq. (21) of the peak
+    curvature: at t = 0 it is E (eta_hat L)(pi/L)^2 sin(pi z/L) D_o/2 of the eq. (20) shape (closed
+    form, O(dz^2): 5e-6 at S = 400); after a run, at every node the largest |sigma_b| = |E w'' D_o/2|
+    of the states visited (an observer at every step sees them all: equal to rounding), and the
+    same in a run without the observer (the same steps: rel. 1e-9).  Super-critical case
+    (1.5 rad/s, 4.5 m), S = 100, 20 s after 30 s."""
+    sim = RiserSimulator(P, 400, scheme=scheme)
+    kk = np.pi / P.length_m
+    exact0 = P.youngs_modulus_pa * 0.01 * P.length_m * kk**2 * np.sin(kk * sim.z_m) * P.outer_diameter_m / 2
+    np.testing.assert_allclose(sim.peak_bending_stress_profile_pa, exact0, rtol=0, atol=1e-4 * exact0.max())
+    assert sim.peak_bending_stress_pa == pytest.approx(exact0.max(), rel=1e-4)
+    h = harmonic(4.5, 1.5)
+    runs = []
+    for observe in (True, False):
+        sim = RiserSimulator(P, 100, scheme=scheme)
+        sim.advance(30.0, h)
+        sim.reset_peaks()
+        seen = [np.abs(sim.bending_stress_pa)]
+        if observe:
+            sim.advance(20.0, h, observer=lambda s: seen.append(np.abs(s.bending_stress_pa)),
+                        observe_every_s=sim.dt_s)
+            assert len(seen) == sim.plan_steps(20.0)[0] + 1          # every step seen
+        else:
+            sim.advance(20.0, h)
+        runs.append((sim.peak_bending_stress_profile_pa, sim.peak_bending_stress_pa, np.max(seen, axis=0)))
+    (profile, peak, visited), (profile_plain, peak_plain, _) = runs
+    assert visited.max() > 5e7                                     # a real buckling stress, not the seed's
+    np.testing.assert_allclose(profile, visited, rtol=1e-12, atol=0)
+    assert peak == pytest.approx(visited.max(), rel=1e-12)
+    np.testing.assert_allclose(profile_plain, profile, rtol=1e-9, atol=1e-9 * peak)
+    assert peak_plain == pytest.approx(peak, rel=1e-9)
 
 
 def test_dynamic_tension_comes_from_the_tension_seam():

@@ -65,17 +65,38 @@ def test_single_mode_reproduces_mathieu_tongue_boundaries(q):
         assert right == pytest.approx(hi, abs=1e-6)
 
 
+def _nearest_distance(multipliers, reference):
+    """max over ``reference`` of the distance to the nearest of ``multipliers``."""
+    return max(float(np.min(np.abs(multipliers - r))) for r in reference)
+
+
 def test_damping_scales_multipliers_by_exp_minus_c_t_over_2():
-    p0, p1 = P.replace(a1=0.0), P.replace(a1=27.0e3)
-    om, a = 1.2, 1.0
-    r0 = floquet.max_multiplier(p0, om, a, 4, method="reference")
-    r1 = floquet.max_multiplier(p1, om, a, 4, method="reference")
+    """Reformulation 1 (module docstring): q = exp(-c t/2) p turns eq. (9) into the undamped Hill
+    system with omega_n^2 - c^2/4, so the multipliers of (9) are exp(-c T/2) times the Hill
+    system's.  Two DOP853 integrations (rtol 1e-10) at A1 = 27e3, N = 4, in the fourth tongue
+    (Omega = 2 omega_4, a = 2 m): the Hill system is unstable (|mu| 1.29), (9) stable (0.73), and
+    every multiplier of (9) is exp(-c T/2) times one of the Hill system's (1e-9 of it; measured
+    5e-12).  Liouville: det Phi(T) = exp(-N c T) (trace of (9)'s state matrix: -N c), 1 for the
+    Hill system (measured 5e-12).  The fast method (the Hill system, then the factor) equals (9)."""
+    import copy
+    p1 = P.replace(a1=27.0e3)
+    system = floquet.HillSystem(p1, 4)
     c = p1.linear_damping_per_s
-    # the fast method applies exp(-c T/2) to the undamped Hill system (frequencies shifted by c^2/4)
-    fast1 = floquet.max_multiplier(p1, om, a, 4)
-    assert fast1.damping_factor == pytest.approx(math.exp(-c * math.pi / om))
-    assert r1.max_multiplier == pytest.approx(fast1.max_multiplier, rel=1e-7)
-    assert r1.max_multiplier < r0.max_multiplier
+    om, a = 2.0 * float(system.omega_n[3]), 2.0
+    period = 2.0 * math.pi / om
+    hill_system = copy.copy(system)
+    hill_system.omega_n = np.sqrt(system.omega_n**2 - 0.25 * c**2)
+    hill_system.damping_per_s = 0.0
+    mono = floquet.reference_monodromy(p1, om, a, 4, system=system)
+    hill_mono = floquet.reference_monodromy(p1, om, a, 4, system=hill_system)
+    assert np.linalg.det(mono) == pytest.approx(math.exp(-4 * c * period), rel=1e-9)
+    assert np.linalg.det(hill_mono) == pytest.approx(1.0, rel=1e-9)
+    mu, hill = np.linalg.eigvals(mono), np.linalg.eigvals(hill_mono)
+    d = math.exp(-0.5 * c * period)
+    assert np.max(np.abs(hill)) > 1.2 and np.max(np.abs(mu)) < 0.8       # damping stabilizes the tongue
+    assert _nearest_distance(mu, d * hill) < 1e-9 * d
+    assert floquet.max_multiplier(p1, om, a, 4, system=system).max_multiplier == pytest.approx(
+        np.max(np.abs(mu)), rel=1e-7)
 
 
 def _coarse_unstable_count(p, n_modes=8):
@@ -128,6 +149,29 @@ def test_step_size_is_accurate_against_adaptive_dop853():
         fast = floquet.max_multiplier(P, om, a, 8, system=system).max_multiplier
         ref = floquet.max_multiplier(P, om, a, 8, method="reference", system=system).max_multiplier
         assert abs(fast - ref) / ref < 1e-6
+
+
+@pytest.mark.parametrize("a1, n_modes, points", [
+    (0.0, 8, [(0.135, 1.25), (0.14, 2.0)]),                   # undamped: second tongue of mode 1, unstable
+    (13.5e3, 10, [(0.1, 1.0), (0.15, 2.5), (0.2, 1.5)]),     # Table 1 riser: stable, elliptic multipliers
+])
+def test_step_rule_sets_the_step_at_low_omega_and_is_accurate_against_adaptive_dop853(a1, n_modes, points):
+    """At low Omega the half period is long and STEP_PHASE_RAD (0.8 rad of the fastest effective
+    frequency per step), not the MIN_STEPS floor, sets the RK8 step: 36-60 steps here.  Against
+    eq. (9) integrated by adaptive DOP853 (rtol 1e-10): the undamped riser's |mu|max (> 1, in the
+    tongue Omega ~ omega_1 that only the undamped riser has at low Omega) within 1e-6 (measured
+    <= 1.7e-7), and every multiplier of the damped riser within 2e-6 of exp(-c T/2) (measured
+    <= 5e-7; there |mu|max is exp(-c T/2) for any step, the phases are what the step moves)."""
+    p = P.replace(a1=a1)
+    system = floquet.HillSystem(p, n_modes)
+    for om, a in points:
+        fast = floquet.max_multiplier(p, om, a, n_modes, system=system)
+        ref = floquet.max_multiplier(p, om, a, n_modes, method="reference", system=system)
+        d = math.exp(-0.5 * p.linear_damping_per_s * 2 * math.pi / om)
+        assert (ref.max_multiplier > 1.001) if a1 == 0 else (ref.max_multiplier == pytest.approx(d, rel=1e-8))
+        assert fast.max_multiplier == pytest.approx(ref.max_multiplier, rel=1e-6), (om, a)
+        assert _nearest_distance(fast.multipliers, ref.multipliers) < 2e-6 * d, (om, a)
+        assert system.steps_per_half_period(om, a)[0] > 2.5 * floquet.MIN_STEPS, (om, a)
 
 
 def test_bad_input_is_refused():
@@ -246,14 +290,19 @@ def test_linear_fourth_order_period_is_the_simulators_force_bit_for_bit():
 
 def test_converged_map_says_unstable_where_sixteen_modes_say_stable_above_a_cr():
     """Issue 12's cell (0.2 rad/s, 4.5 m, A1 = 13.5e3): N = 16 gives |mu| = 0.987 (stable),
-    the linearized FD system 3.48 (unstable; fourth order, S = 400); the default (converged)
-    chart uses FD there and the modal value below a_cr (Fig. 6 point, 1.297)."""
-    from riser_monitor.maps.stability_maps import converged_floquet_map
+    the linearized FD system 3.45-3.48 (unstable; fourth order, S = 400, power iteration to rtol
+    1e-3 at cfl 0.2-0.9, docs/physics-stability.md section 5); the default (converged) chart uses
+    FD there and the modal value below a_cr (Fig. 6 point, 1.297).  The chart's power iteration
+    stops at the verdict (status 2, once |ln mu| is FD_VERDICT_FACTOR = 10 times its last block
+    changes): the shipped chart's 3.58, within a tenth of ln mu of the converged value."""
+    from riser_monitor.maps.stability_maps import FD_VERDICT_FACTOR, converged_floquet_map
     g = converged_floquet_map(RiserParams(), [0.2, 1.6], [3.0, 4.5], progress=False)
     v = g.variables
     assert v["fd_cell"].tolist() == [[0, 1], [0, 0]]          # a > a_cr and Omega <= 1 only
     assert v["max_multiplier_modal"][0, 1] < 1.0 and v["unstable"][0, 1] == 1
-    assert v["max_multiplier"][0, 1] > 2.0            # 3.48 to rtol 1e-3; the map stops at the verdict
+    assert v["fd_converged"][0, 1] == 2                       # verdict-stopped
+    assert abs(math.log(v["max_multiplier"][0, 1] / 3.47)) < math.log(3.47) / FD_VERDICT_FACTOR
+    assert v["max_multiplier"][0, 1] == pytest.approx(3.58, rel=2e-3)      # the shipped chart's value
     assert v["max_multiplier"][1, 0] == pytest.approx(1.297, rel=2e-3) and v["unstable"][1, 0] == 1
     assert g.metadata["map_method"] == "converged" and g.metadata["fd_segments"] == 400
     assert g.metadata["fd_scheme"] == DEFAULT_SCHEME == "verlet4"     # the live simulator's operator
@@ -356,14 +405,29 @@ def test_step_moves_a_low_omega_multiplier_as_far_as_its_condition_number_lets_i
 def test_frozen_buckling_growth_starts_at_the_static_buckling_amplitude_of_eq_18(scheme):
     """The frozen growth exponent Lambda (issue 12) is zero while the riser at maximum set-down is
     statically stable and positive once it buckles: it switches on between 0.99 and 1.01 a_cr
-    (eq. 18, the Airy solution), for either FD operator at S = 100; it scales like 1 / Omega."""
+    (eq. 18, the Airy solution), for either FD operator at S = 100.  At 1.5 a_cr it equals its
+    definition, int_0^T sqrt(max(0, -lambda_min(K/M))) dt with K/M the frozen stiffness at
+    T_e = T_0 + k a sin(Omega t), integrated here over 1000 steps of the period (scipy's banded
+    eigen-solver, no tabulation), within 5e-4 (measured 6e-5), at Omega = 1 and 0.25 rad/s (T 4x longer)."""
+    from scipy.linalg import eigvals_banded
     from riser_monitor.physics.linear.buckling import critical_set_down_m
     from riser_monitor.physics.linear.fd_floquet import frozen_growth_exponents
+    from riser_monitor.physics.nonlinear.fdm import discretization_for
     p = RiserParams()
     a_cr = critical_set_down_m(p)
     lam = frozen_growth_exponents(p, 1.0, [0.0, 0.99 * a_cr, 1.01 * a_cr, 1.5 * a_cr], 100, scheme=scheme)
     assert lam[0] == 0.0 and lam[1] == 0.0 and 0.0 < lam[2] < lam[3]
-    assert frozen_growth_exponents(p, 0.25, [1.5 * a_cr], 100, scheme=scheme)[0] == pytest.approx(4 * lam[3], rel=1e-12)
+    d = discretization_for(p, 100, scheme)
+    k_static = d.stiffness_matrix_banded(p.static_tension_n(d.z_half_m))
+    k_heave = d.stiffness_matrix_banded(np.full(d.segments, p.k_n_m)) - d.stiffness_matrix_banded(np.zeros(d.segments))
+    phase = np.linspace(0.0, 2.0 * math.pi, 1001)                 # Omega t over one period
+    rate = [math.sqrt(max(0.0, -eigvals_banded(k_static + 1.5 * a_cr * math.sin(x) * k_heave, lower=False,
+                                               select="i", select_range=(0, 0))[0]))
+            for x in phase]                                       # K is linear in T; the same heaves at either Omega
+    for om in (1.0, 0.25):
+        direct = np.trapezoid(rate, phase / om)                   # dt over t = phase / Omega
+        assert direct > 1.0
+        assert frozen_growth_exponents(p, om, [1.5 * a_cr], 100, scheme=scheme)[0] == pytest.approx(direct, rel=5e-4)
     with pytest.raises(ValueError, match="amplitudes_m"):
         frozen_growth_exponents(p, 1.0, [-1.0], 100)
 
