@@ -17,6 +17,8 @@ set -Eeuo pipefail
 source "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/env.sh"
 
 STEP="start"
+# Ctrl-C: say so and stop (exit 130), before a killed check can be read as a broken environment
+trap 'trap - ERR; printf "[riser setup] interrupted in step: %s\n" "$STEP" >&2; exit 130' INT TERM
 trap 'rc=$?; printf "[riser setup] FAILED in step: %s (exit code %s)\n" "$STEP" "$rc" >&2; exit $rc' ERR
 step() { STEP="$*"; printf '[riser setup] %s\n' "$*" >&2; }
 fail() { printf '[riser setup] FAILED in step: %s\n%s\n' "$STEP" "$*" >&2; exit 1; }

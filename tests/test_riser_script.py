@@ -1,10 +1,13 @@
 """The ``./riser`` entry point a newcomer uses: ``shell -c`` runs its command inside the
-environment (venv, ROS, workspace) and returns its exit status, instead of opening a prompt."""
+environment (venv, ROS, workspace) and returns its exit status, instead of opening a prompt;
+Ctrl-C at any moment of ``./riser run``'s start stops it quietly."""
 from __future__ import annotations
 
 import os
 import subprocess
 from pathlib import Path
+
+import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -18,3 +21,27 @@ def test_shell_with_a_command_runs_it_in_the_environment_and_returns_its_status(
     assert r.returncode == 7, r.stderr[-2000:]
     assert "IMPORTED" in r.stdout and "range=LOCALHOST" in r.stdout
     assert "(riser)" not in r.stdout + r.stderr          # no interactive prompt
+
+
+@pytest.mark.parametrize("delay_s", [0.05, 0.6, 3.0])
+def test_ctrl_c_at_any_moment_of_the_start_stops_quietly(delay_s, tmp_path):
+    """Ctrl-C (SIGINT to the process group, as a terminal sends it) during the set-up check
+    (0.05 s), while the executable imports numpy/numba/rclpy (0.6 s) or once the nodes run
+    (3 s): a stop, never a traceback, a 'set-up failed' or a refusal (it was, at the first two)."""
+    import signal
+    import time
+    env = dict(os.environ, XDG_STATE_HOME=str(tmp_path))
+    p = subprocess.Popen([str(ROOT / "riser"), "run"], cwd=ROOT, env=env, stdin=subprocess.DEVNULL,
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        time.sleep(delay_s)
+        os.killpg(p.pid, signal.SIGINT)
+        out = p.communicate(timeout=60)[0].decode()
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.communicate()
+    assert p.returncode in (0, 130, -signal.SIGINT), out[-3000:]
+    for word in ("Traceback", "FAILED", "set-up failed", "ERROR", "FATAL", "refused", "rosout"):
+        assert word not in out, out[-3000:]

@@ -80,7 +80,8 @@ class ManagedNode(LifecycleNode):
                 c.declare_monitor_config(self, self.CONFIG_NODE)
         except Exception as exc:
             self.refusal, self._refusal_exc = str(exc), exc
-            self.get_logger().error(f"configuration refused: {exc}")
+            if self.context.ok():     # (a Ctrl-C during start-up is a stop, not a refusal)
+                self.get_logger().error(f"configuration refused: {exc}")
 
     # ---- what a subclass writes ---------------------------------------------------------
     def configure(self) -> None:
@@ -143,7 +144,8 @@ class ManagedNode(LifecycleNode):
             self.configure()
         except Exception as exc:
             self.refusal, self._refusal_exc = str(exc), exc
-            self.get_logger().error(f"configuration refused: {exc}")
+            if self.context.ok():     # (a Ctrl-C during start-up is a stop, not a refusal)
+                self.get_logger().error(f"configuration refused: {exc}")
             self._release_all()
             self.diagnostics.update()
             return FAILURE
