@@ -45,3 +45,36 @@ def test_ctrl_c_at_any_moment_of_the_start_stops_quietly(delay_s, tmp_path):
     assert p.returncode in (0, 130, -signal.SIGINT), out[-3000:]
     for word in ("Traceback", "FAILED", "set-up failed", "ERROR", "FATAL", "refused", "rosout"):
         assert word not in out, out[-3000:]
+
+
+def test_the_readmes_real_sensor_command_starts_the_monitor_without_synthetic_heave(tmp_path):
+    """``./riser run --ros-args -p synthetic:=false`` (README): the user's -p comes after the
+    embedded default's ``-p synthetic:=true`` and wins, as rcl applies them; it was refused as
+    'not applied'."""
+    import signal
+    import time
+    env = dict(os.environ, XDG_STATE_HOME=str(tmp_path))
+    p = subprocess.Popen([str(ROOT / "riser"), "run", "--ros-args", "-p", "synthetic:=false"],
+                         cwd=ROOT, env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                         stderr=subprocess.STDOUT, start_new_session=True, text=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    lines = []
+    try:
+        deadline = time.monotonic() + 60.0
+        while time.monotonic() < deadline:
+            line = p.stdout.readline()
+            if not line:
+                break
+            lines.append(line)
+            if "nodes in one" in line:
+                break
+        os.killpg(p.pid, signal.SIGINT)
+        lines.append(p.communicate(timeout=30)[0])
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.communicate()
+    out = "".join(lines)
+    assert "5 nodes in one single-threaded executor" in out, out[-3000:]   # no synthetic_heave
+    assert "synthetic heave:" not in out and "FATAL" not in out and "refused" not in out, out[-3000:]
+    assert p.returncode == 0, out[-3000:]

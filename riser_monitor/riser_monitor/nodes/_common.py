@@ -389,7 +389,8 @@ def check_command_line(nodes, argv) -> None:
     and the file's value would win: compare each rule with what the declaring nodes hold.
     """
     import yaml
-    for name, text in command_line_parameters(argv):
+    final = dict(command_line_parameters(argv))   # a later -p of the same name wins, as in rcl
+    for name, text in final.items():
         try:
             given = yaml.safe_load(text)
         except yaml.YAMLError:
