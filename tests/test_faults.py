@@ -278,6 +278,34 @@ def test_a_persistent_clock_jump_is_accepted_after_consistent_samples():
     assert w.rejected_by_reason["out_of_order"] == 0 and w.rejected_by_reason["stamp_outlier"] == 0
 
 
+def test_a_sensor_restarted_with_its_clock_an_hour_back_is_judged_again_after_a_window_restart(
+        floquet_map, critical):
+    """A sensor that restarts with its clock set back an hour: the window restarts on the new
+    clock (epoch + 1) and the chain judges again within the restart recovery.  The estimate
+    schedule of the old clock held every estimate until the new clock caught up with it, and
+    the estimator node's data clock (DataClock) kept the old clock's newest stamp: blind for an
+    hour (seen live, 2026-12-24)."""
+    from riser_monitor.monitor.chain import DataClock
+    pipe = pipeline(floquet_map, critical)
+    t0 = 1.7e9 + np.arange(0.05, 150.0, 0.1)                     # a UTC clock (no bad stamps)
+    alarms, _ = feed(pipe, t0, clean(t0))
+    assert_correct_verdict(alarms[-1])
+    t1 = t0[-1] + 0.1 - 3600.0 + np.arange(0.0, 120.0, 0.1)      # the new, earlier clock
+    after, _ = feed(pipe, t1, clean(t1))
+    assert_no_false_alarm(after)
+    assert pipe.estimator.window.epoch == 1
+    assert after and after[-1].stamp_s == pytest.approx(t1[-1], abs=PERIOD_S + 0.1)
+    assert first_warn_s(after) - t1[0] <= RESTART_RECOVERY_S + 1.0
+    assert_correct_verdict(after[-1])
+    # the node's data clock follows the restarted window back, and only then
+    clock = DataClock()
+    clock.saw(t0[-1], 10.0, epoch=0)
+    clock.saw(t0[-300], 10.5, epoch=0)               # an old stamp of the same window: ignored
+    assert clock.now_s(11.0) == pytest.approx(t0[-1] + 1.0)
+    clock.saw(t1[0], 12.0, epoch=1)                  # the restart on the earlier clock
+    assert clock.now_s(13.0) == pytest.approx(t1[0] + 1.0)
+
+
 def test_rejections_and_age_are_reported_in_the_estimate():
     w = HeaveWindow(HeaveEstimatorConfig(window_s=WINDOW_S))
     for ti in np.arange(0.05, 80.0, 0.1):

@@ -146,11 +146,20 @@ class DataClock:
     def __init__(self):
         self.stamp_s = math.nan          # newest data stamp seen [s]
         self.arrived_s = math.nan        # node-clock time it arrived [s]
+        self.epoch: int | None = None    # the heave window's epoch of that stamp
 
-    def saw(self, stamp_s: float, clock_s: float) -> None:
-        if math.isfinite(stamp_s) and not (stamp_s <= self.stamp_s):
+    def saw(self, stamp_s: float, clock_s: float, epoch: int | None = None) -> None:
+        """A stamp arrived at node-clock ``clock_s``: the newest one moves the clock.  A stamp
+        of another window ``epoch`` (a restart after a clock jump, a bias step, an outage)
+        re-bases it, also backwards: after a sensor clock set back, the newest stamp of the old
+        clock is no longer data time (the monitor stayed blind for as long as the jump)."""
+        if not math.isfinite(stamp_s):
+            return
+        if (epoch is not None and epoch != self.epoch) or not (stamp_s <= self.stamp_s):
             self.stamp_s = stamp_s
             self.arrived_s = clock_s
+            if epoch is not None:
+                self.epoch = epoch
 
     @property
     def seen(self) -> bool:
@@ -187,7 +196,12 @@ class EstimatorStage:
         accepted."""
         if not self.decimator.push(t_s, h_m):
             return []
-        return self.window.push(t_s, h_m)
+        accepted = self.window.push(t_s, h_m)
+        if accepted and self.window.newest_stamp_s < self._next_s - self.period_s:
+            # the window restarted on a clock set back: the schedule of the old clock would
+            # hold every estimate until the new clock caught up with it (an hour for an hour)
+            self._next_s = -math.inf
+        return accepted
 
     def due(self) -> bool:
         return self.window.newest_stamp_s >= self._next_s and math.isfinite(self.window.newest_stamp_s)

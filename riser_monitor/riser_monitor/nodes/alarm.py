@@ -136,7 +136,7 @@ class AlarmNode(ManagedNode):
         est = conversions.msg_to_heave_estimate(msg)
         if est.sample_count > 0:
             self.clock.saw(est.stamp_s + (est.age_s if math.isfinite(est.age_s) else 0.0),
-                           self._clock_s())
+                           self._clock_s(), est.epoch)
         self.logic.on_estimate(est)
         if not est.valid:
             self._update(est.stamp_s)

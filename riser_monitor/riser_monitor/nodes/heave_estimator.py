@@ -95,7 +95,7 @@ class HeaveEstimatorNode(ManagedNode):
             self.screened_pub.publish(conversions.heave_sample_to_msg(t, h, epoch, self.frame_id))
         if accepted:
             self.sea.add_samples(accepted)
-            self.clock.saw(accepted[-1][0], self._now_s())
+            self.clock.saw(accepted[-1][0], self._now_s(), epoch)
         if self.stage.due():
             self._publish(self.stage.estimate())
 
