@@ -373,3 +373,32 @@ def test_diagnostics_of_the_heave_input_count_what_the_screen_rejected_by_reason
     values = dict(h.values)
     assert h.level == 0 and values["rejected_total"] == "9" and values["rejected_in_window"] == "7"
     assert values["rejected_rate"] == "7" and values["rejected_stamp"] == "2"
+
+
+def test_the_simulator_follows_one_suites_screened_samples_when_a_second_monitor_publishes_too():
+    """heave/screened carries a second monitor's copy of the same sensor; at another window epoch
+    (either suite saw a step, a jump or an outage) the interleaved copies held the riser model
+    at every sample, frozen for as long as both ran (live, 2026-12-24).  The simulator node's
+    ScreenedFollower keeps one stream, and still follows its own suite's restarts."""
+    from riser_monitor.monitor.screening import ScreenedFollower
+    t = 1.7e9 + np.arange(600) * 0.1
+    f = ScreenedFollower()
+    taken = []
+    for k, tk in enumerate(t):                    # this suite at epoch 1, the other at epoch 0
+        for epoch in ((1, 0) if k % 3 else (0, 1)):   # arrival order varies
+            if f.take(tk, epoch, wall_s=k * 0.1):
+                taken.append((tk, epoch))
+    first = taken[0][1]
+    assert [e for _, e in taken] == [first] * len(t) and [s for s, _ in taken] == list(t)
+    # this suite's own restart (its old epoch stops): followed after 2 s of wall time (live,
+    # 10 Hz: 20 samples) or 50 samples (a fast replay, 1 ms of wall time per sample)
+    for wall_per_sample, adopted_at in ((0.1, 320), (0.001, 349)):
+        for shift in (0.0, -3600.0):              # stamps going on, or a clock an hour back
+            f = ScreenedFollower()
+            stamps = np.concatenate([t[:300], t[300:] + shift])
+            got = [f.take(tk, 0 if k < 300 else 1, wall_s=k * wall_per_sample)
+                   for k, tk in enumerate(stamps)]
+            assert all(got[:300]) and not any(got[300:adopted_at]) and all(got[adopted_at:])
+    # both suites at one epoch: each sample once
+    f = ScreenedFollower()
+    assert [f.take(tk, 0, 0.0) for tk in np.repeat(t[:50], 2)] == [True, False] * 50

@@ -474,3 +474,45 @@ class Decimator:
     def counts(self) -> tuple:
         """(('decimated', n), ('lost', n)) of the non-zero ones."""
         return tuple((k, v) for k, v in (("decimated", self.decimated), ("lost", self.lost)) if v)
+
+
+class ScreenedFollower:
+    """One stream of screened samples out of ``heave/screened``, for the simulator node.
+
+    A second monitor in the namespace publishes its own screened copy of the same sensor on the
+    same topic.  Its window ``epoch`` differs as soon as either suite has seen a discontinuity
+    (a level step, a clock jump, an outage), and every epoch change holds the model and forgets
+    its mean, so the interleaved copies froze this suite's riser model for as long as both ran
+    (seen live, 2026-12-24).  The follower keeps the epoch it follows.  Another epoch is taken
+    once the followed one has gone quiet: ``adopt_after_samples`` samples of other epochs in a
+    row, or ``adopt_after_s`` of wall time without a followed sample (this suite's own restart:
+    its old epoch stops at once; a second suite's copies stay interleaved with it).  Within the
+    epoch only samples later than the last one taken pass (a second copy, a late one).
+    """
+
+    def __init__(self, adopt_after_samples: int = 50, adopt_after_s: float = 2.0):
+        self.adopt_after_samples = int(adopt_after_samples)
+        self.adopt_after_s = float(adopt_after_s)
+        self.epoch: int | None = None
+        self.last_t_s = -math.inf        # newest stamp taken in the followed epoch
+        self.last_wall_s = -math.inf     # wall time it arrived
+        self.others_in_a_row = 0
+        self.ignored = 0                 # samples of another stream, or repeated (diagnostics)
+
+    def take(self, t_s: float, epoch: int, wall_s: float) -> bool:
+        """Whether the sample (stamp ``t_s`` of window ``epoch``, arrived at wall time
+        ``wall_s``, monotonic) is the followed stream's next one."""
+        if epoch != self.epoch and self.epoch is not None:
+            self.others_in_a_row += 1
+            if self.others_in_a_row < self.adopt_after_samples and \
+                    wall_s - self.last_wall_s <= self.adopt_after_s:
+                self.ignored += 1
+                return False
+        if epoch != self.epoch:
+            self.epoch, self.last_t_s = epoch, -math.inf
+        self.others_in_a_row = 0
+        if not t_s > self.last_t_s:
+            self.ignored += 1
+            return False
+        self.last_t_s, self.last_wall_s = t_s, wall_s
+        return True

@@ -37,6 +37,7 @@ from visualization_msgs.msg import MarkerArray
 from .. import conversions
 from ..monitor import health
 from ..monitor.chain import SimulatorStage
+from ..monitor.screening import ScreenedFollower
 from . import _common as c
 from ._lifecycle import ManagedNode
 
@@ -73,6 +74,7 @@ class SimulatorNode(ManagedNode):
         self.subscription(conversions.StabilityAssessmentMsg, c.STABILITY_TOPIC,
                           self._on_stability, q)
         self.received = 0                 # screened samples taken (tests)
+        self.follower = ScreenedFollower()  # one suite's stream of heave/screened
         self.advance_cpu_s = 0.0          # wall time spent in the model (bench: real-time margin)
         self.advanced_s = 0.0             # simulated seconds
         self.last_state = None
@@ -93,6 +95,8 @@ class SimulatorNode(ManagedNode):
     def _on_sample(self, msg) -> None:
         self.received += 1
         t, h, epoch = conversions.msg_to_heave_sample(msg)
+        if not self.follower.take(t, epoch, time.monotonic()):
+            return                        # another suite's copy (a second monitor), or repeated
         self.sim.add_samples([(t, h)], epoch)
         if not self.sim.due():
             return
