@@ -359,6 +359,22 @@ def test_one_far_future_stamp_does_not_switch_the_high_rate_thinning_off():
     assert d.lost == 0
 
 
+def test_a_burst_at_1000_hz_then_10_hz_again_is_not_counted_as_lost_samples():
+    """After 20 s at 1000 Hz the stream returns to 10 Hz: a new nominal spacing, not 99 samples
+    lost per 0.1 s (the count climbed ~990 per second for ever, live 2026-12-24); a real loss at
+    the new rate is still counted."""
+    from riser_monitor.monitor.screening import Decimator
+    d = Decimator(25.0)
+    for x in np.arange(0.0, 60.0, 0.1):
+        d.push(float(x), 0.0)
+    for x in 60.0 + np.arange(0.0, 20.0, 0.001):
+        d.push(float(x), 0.0)
+    slow = 80.0 + np.arange(0.0, 60.0, 0.1)
+    for x in np.delete(slow, range(300, 303)):     # 3 samples lost in transport
+        d.push(float(x), 0.0)
+    assert d.lost == 3
+
+
 def test_diagnostics_of_the_heave_input_count_what_the_screen_rejected_by_reason():
     from riser_monitor.monitor.health import input_health
     from riser_monitor.monitor.records import HeaveEstimate

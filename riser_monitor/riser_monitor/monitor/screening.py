@@ -405,6 +405,7 @@ class Decimator:
 
     JUMP_S = 10.0               # [s] a stamp this far from the last one is held until confirmed
     JUMP_CONFIRM = 8            # samples continuing from a jump that make it the stream's time
+    RATE_CHANGE_SAMPLES = 8     # equal long spacings in a row that make a new nominal rate
 
     max_rate_hz: float = 25.0
 
@@ -421,6 +422,7 @@ class Decimator:
         self._nominal = math.nan
         self._age = 0
         self._jump: list = []                             # stamps continuing from a jump
+        self._long: list = []                             # (spacing, lost) of long gaps in a row
 
     def _held_jump(self, t_s: float) -> bool:
         """True while ``t_s`` is part of an unconfirmed jump (module docstring)."""
@@ -452,8 +454,22 @@ class Decimator:
         if math.isfinite(self._last_t) and t_s > self._last_t:
             dt = t_s - self._last_t
             if math.isfinite(self._nominal) and dt > 1.5 * self._nominal:
-                self.lost += int(round(dt / self._nominal)) - 1
+                k = int(round(dt / self._nominal)) - 1
+                self.lost += k
+                self._long.append((dt, k))
+                spacings = [d for d, _ in self._long]
+                if len(self._long) >= self.RATE_CHANGE_SAMPLES and \
+                        max(spacings) <= 1.2 * min(spacings):
+                    # as many equal long spacings in a row: the stream slowed down (a sensor
+                    # switched from 1000 Hz to 10 Hz), not lost samples; its new nominal spacing
+                    self.lost -= sum(k for _, k in self._long)
+                    self._nominal = float(np.median(spacings))
+                    self._dts.clear()
+                    self._dts.extend(spacings)
+                    self._age = 0
+                    self._long.clear()
             else:
+                self._long.clear()
                 self._dts.append(dt)
                 self._age += 1
                 if self._age >= 16 or not math.isfinite(self._nominal) and len(self._dts) >= 8:
