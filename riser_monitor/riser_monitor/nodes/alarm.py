@@ -134,6 +134,11 @@ class AlarmNode(ManagedNode):
 
     def _on_estimate(self, msg) -> None:
         est = conversions.msg_to_heave_estimate(msg)
+        if not est.valid and not self.logic.notes:
+            # a second suite's first (not yet valid) estimates can arrive before the 1 s graph
+            # check has seen it: look now, so that they do not displace this suite's valid one
+            # (they made a running suite STALE for 1-2 s when another started, live 2026-12-24)
+            self.check_graph()
         if est.sample_count > 0:
             self.clock.saw(est.stamp_s + (est.age_s if math.isfinite(est.age_s) else 0.0),
                            self._clock_s(), est.epoch)
