@@ -78,3 +78,15 @@ def test_the_readmes_real_sensor_command_starts_the_monitor_without_synthetic_he
     assert "5 nodes in one single-threaded executor" in out, out[-3000:]   # no synthetic_heave
     assert "synthetic heave:" not in out and "FATAL" not in out and "refused" not in out, out[-3000:]
     assert p.returncode == 0, out[-3000:]
+
+
+def test_every_console_script_starts_through_the_quiet_entry_of_its_own_name():
+    import ast
+
+    from riser_monitor.entry import EXECUTABLES
+    tree = ast.parse((ROOT / "riser_monitor" / "setup.py").read_text())
+    scripts = next(ast.literal_eval(v) for node in ast.walk(tree) if isinstance(node, ast.Dict)
+                   for k, v in zip(node.keys, node.values)
+                   if isinstance(k, ast.Constant) and k.value == "console_scripts")
+    targets = dict(tuple(part.strip() for part in s.split("=")) for s in scripts)
+    assert targets == {name: f"riser_monitor.entry:{name}" for name in EXECUTABLES}

@@ -8,6 +8,7 @@ had (rclpy's own once ``rclpy.init`` runs).
 """
 from __future__ import annotations
 
+import functools
 import importlib
 import signal
 import sys
@@ -37,41 +38,17 @@ def _main(module: str, name: str = "main"):
     return target()
 
 
-def monitor():
-    return _main("riser_monitor.nodes.monitor")
-
-
-def analysis():
-    return _main("riser_monitor.cli.analysis")
-
-
-def heave_estimator():
-    return _main("riser_monitor.nodes.heave_estimator")
-
-
-def stability():
-    return _main("riser_monitor.nodes.stability")
-
-
-def simulator():
-    return _main("riser_monitor.nodes.simulator")
-
-
-def alarm():
-    return _main("riser_monitor.nodes.alarm")
-
-
-def synthetic_heave():
-    return _main("riser_monitor.nodes.synthetic_heave")
-
-
-def record():
-    return _main("riser_monitor.nodes.record")
-
-
-def replay():
-    return _main("riser_monitor.nodes.replay")
-
-
-def dashboard():
-    return _main("riser_monitor.nodes.dashboard")
+#: executable -> the module whose ``main`` it runs (``setup.py`` names ``riser_monitor.entry:<executable>``)
+EXECUTABLES = {
+    "monitor": "riser_monitor.nodes.monitor",
+    "analysis": "riser_monitor.cli.analysis",
+    "heave_estimator": "riser_monitor.nodes.heave_estimator",
+    "stability": "riser_monitor.nodes.stability",
+    "simulator": "riser_monitor.nodes.simulator",
+    "alarm": "riser_monitor.nodes.alarm",
+    "synthetic_heave": "riser_monitor.nodes.synthetic_heave",
+    "record": "riser_monitor.nodes.record",
+    "replay": "riser_monitor.nodes.replay",
+    "dashboard": "riser_monitor.nodes.dashboard",
+}
+globals().update({name: functools.partial(_main, module) for name, module in EXECUTABLES.items()})

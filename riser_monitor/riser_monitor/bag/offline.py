@@ -379,18 +379,11 @@ def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topi
     own_pipeline = pipeline is None
     earlier_store = None        # an earlier run's derived store: set aside, restored on failure
     if own_pipeline:
-        from riser_monitor.monitor.chain import MonitorPipeline
         params, config, source = resolve_configuration(reader, params, config, riser_overrides,
                                                        use_recorded_config)
         run_config = offline_fatigue_config(config, output)
         if run_config is not config:
             earlier_store = EarlierStore(run_config.fatigue.store_path)
-        try:
-            pipeline = MonitorPipeline(params, run_config)
-        except BaseException:
-            if earlier_store is not None:
-                earlier_store.restore()
-            raise
     from riser_monitor.monitor.config import effective_configuration
 
     done = False
@@ -398,6 +391,9 @@ def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topi
     partial = None              # a single-file output is written beside it, moved on success
     bar = None
     try:
+        if own_pipeline:
+            from riser_monitor.monitor.chain import MonitorPipeline
+            pipeline = MonitorPipeline(params, run_config)
         definitions = definitions or DefinitionSource()
         if output is not None:
             encoder = make_encoder(definitions)
@@ -475,7 +471,7 @@ def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topi
                 summary.data_start_s = t
             summary.samples += 1
             summary.data_end_s = t if not math.isfinite(summary.data_end_s) else max(summary.data_end_s, t)
-            handle(pipeline.push_heave(t, float(msg.point.z)), m.log_time_ns)
+            handle(pipeline.push_heave(t, float(msg.point.z)), log_ns)
             if progress and summary.samples % 64 == 0:
                 bar.update(summary.samples, summary.data_end_s - summary.data_start_s)
         handle(pipeline.finish(), log_ns)   # the fatigue of the last stretch, as the store has it
@@ -483,7 +479,8 @@ def analyze_bag(bag: str | Path, *, output: str | Path | None = None, heave_topi
     finally:
         if own_pipeline:
             try:
-                pipeline.close()
+                if pipeline is not None:
+                    pipeline.close()
             finally:
                 if earlier_store is not None:
                     earlier_store.commit() if done else earlier_store.restore()

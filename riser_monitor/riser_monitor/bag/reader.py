@@ -63,6 +63,13 @@ class CorruptBagError(BagError):
     decompress), raised when the reading reaches it, indexed or footerless alike."""
 
 
+def _corrupt(path, last_ns, start_ns, exc) -> CorruptBagError:
+    """The error for a damaged record met after the message logged at ``last_ns``."""
+    where = ("its start" if last_ns is None or start_ns is None
+             else f"{(last_ns - start_ns) * 1e-9:.1f} s")
+    return CorruptBagError(f"{str(path)!r} is corrupt after {where}: {type(exc).__name__}: {exc}")
+
+
 @dataclass(frozen=True)
 class BagTopic:
     name: str
@@ -364,10 +371,7 @@ class BagReader:
                 except StopIteration:
                     return
                 except Exception as exc:   # a chunk that does not decompress or parse
-                    where = ("its start" if last_ns is None or self.start_ns is None
-                             else f"{(last_ns - self.start_ns) * 1e-9:.1f} s")
-                    raise CorruptBagError(f"{str(ix.path)!r} is corrupt after {where}: "
-                                          f"{type(exc).__name__}: {exc}") from None
+                    raise _corrupt(ix.path, last_ns, self.start_ns, exc) from None
                 last_ns = msg.log_time
                 yield BagMessage(channel.topic, schema.name if schema else "", msg.data,
                                  msg.log_time, msg.publish_time, msg.sequence)
@@ -386,10 +390,7 @@ class BagReader:
                 except EndOfFile:
                     return  # the cut; already reported when the bag was opened
                 except Exception as exc:   # damaged before the cut: an error, not data
-                    where = ("its start" if last_ns is None or ix.start_ns is None
-                             else f"{(last_ns - ix.start_ns) * 1e-9:.1f} s")
-                    raise CorruptBagError(f"{str(ix.path)!r} is corrupt after {where}: "
-                                          f"{type(exc).__name__}: {exc}") from None
+                    raise _corrupt(ix.path, last_ns, ix.start_ns, exc) from None
                 if isinstance(rec, Schema):
                     schemas[rec.id] = rec.name
                 elif isinstance(rec, Channel):

@@ -422,7 +422,7 @@ class Decimator:
         self._nominal = math.nan
         self._age = 0
         self._jump: list = []                             # stamps continuing from a jump
-        self._long: list = []                             # (spacing, lost) of long gaps in a row
+        self._long: deque = deque(maxlen=self.RATE_CHANGE_SAMPLES)  # long gaps in a row
 
     def _held_jump(self, t_s: float) -> bool:
         """True while ``t_s`` is part of an unconfirmed jump (module docstring)."""
@@ -456,9 +456,9 @@ class Decimator:
             if math.isfinite(self._nominal) and dt > 1.5 * self._nominal:
                 k = int(round(dt / self._nominal)) - 1
                 self.lost += k
-                self._long.append((dt, k))
+                self._long.append((dt, k))                # (the last RATE_CHANGE_SAMPLES)
                 spacings = [d for d, _ in self._long]
-                if len(self._long) >= self.RATE_CHANGE_SAMPLES and \
+                if len(self._long) == self.RATE_CHANGE_SAMPLES and \
                         max(spacings) <= 1.2 * min(spacings):
                     # as many equal long spacings in a row: the stream slowed down (a sensor
                     # switched from 1000 Hz to 10 Hz), not lost samples; its new nominal spacing

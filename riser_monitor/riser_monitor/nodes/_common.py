@@ -16,6 +16,7 @@ import dataclasses
 import functools
 import math
 import sys
+import time
 from pathlib import Path
 
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
@@ -498,7 +499,6 @@ def log_at_shutdown(node, level: str, text: str) -> None:
     if node.context.ok():
         getattr(node.get_logger(), level)(text)
         return
-    import time
     print(f"[{level.upper()}] [{time.time():.9f}] [{node.get_name()}]: {text}", file=sys.stderr,
           flush=True)
 
