@@ -20,7 +20,7 @@ require_ros("rclpy", "riser_msgs")
 
 
 from riser_monitor.monitor.chain import MapKindError, load_equilibrium, load_floquet  # noqa: E402
-from riser_monitor.monitor.graph_checks import input_faults, suite_notes  # noqa: E402
+from riser_monitor.monitor.graph_checks import input_faults, input_notes, suite_notes  # noqa: E402
 from riser_monitor.physics.model.regime import AlarmLevel  # noqa: E402
 from test_nodes import PARAMS, HeaveFeeder, alarms_of, build  # noqa: E402
 
@@ -47,6 +47,16 @@ def test_graph_checks_name_the_wrong_type_two_sensors_and_a_second_suite():
     assert "offered as std_msgs/msg/Float64 by /sensor" in wrong and POINT in wrong
     (wrong,) = input_faults("/platform/heave", [("/sensor", POINT)], FLOAT)
     assert "offered as geometry_msgs/msg/PointStamped" in wrong
+    assert input_notes("/platform/heave", [("/sensor", FLOAT)], POINT) == ()
+    # another type BESIDE the sensor: DDS never delivers it here, so it blinds nothing
+    beside = [("/sensor", POINT), ("/rogue", FLOAT)]
+    assert input_faults("/platform/heave", beside, POINT) == ()
+    (note,) = input_notes("/platform/heave", beside, POINT)
+    assert "also offered as std_msgs/msg/Float64 by /rogue" in note and "from /sensor" in note
+    # ... but two sensors of the expected type stay a fault, the rogue a note beside it
+    (two,) = input_faults("/platform/heave", beside + [("/mru_b", POINT)], POINT)
+    assert "2 publishers of heave" in two
+    assert len(input_notes("/platform/heave", beside + [("/mru_b", POINT)], POINT)) == 1
     # two sources with the same name (two suites' synthetic_heave) are still two
     (two,) = input_faults("/platform/heave", [("/synthetic_heave", POINT)] * 2, POINT)
     assert "2 publishers of heave" in two and "mixed" in two
@@ -83,6 +93,46 @@ def test_heave_of_the_wrong_type_is_named_in_the_alarm_and_on_diagnostics(ros, m
     assert ros.spin_until(lambda: statuses(diags, "alarm")
                           and "offered as" in statuses(diags, "alarm")[-1].message, timeout_s=5.0)
     assert statuses(diags, "alarm")[-1].level == b"\x03"
+
+
+FLOAT_SENSOR = ("import math, time, rclpy; from std_msgs.msg import Float64; rclpy.init(); "
+                "n = rclpy.create_node('float_sensor'); p = n.create_publisher(Float64, "
+                "'platform/heave', 10)\nfor k in range(600):\n    p.publish(Float64(data="
+                "math.sin(0.1 * k))); time.sleep(0.05)")
+
+
+def test_a_publisher_of_another_type_beside_the_sensor_does_not_blind_the_monitor(ros, maps):
+    """A Float64 publisher on platform/heave while the PointStamped sensor keeps publishing:
+    the suite judges the sensor's heave as it would without it (it made the alarm STALE
+    "no heave received" until 2026-12-24), names the other publisher in every reason and
+    raises /diagnostics to WARN."""
+    from diagnostic_msgs.msg import DiagnosticArray
+    nodes = build(ros, maps[0])
+    alarms = alarms_of(ros)
+    diags = ros.collect(ros.create_node("diag_probe"), DiagnosticArray, "/diagnostics")
+    feed = HeaveFeeder(ros, input_node=nodes["heave_estimator"])
+    feed.wait_matched(chain=True)
+    rogue = subprocess.Popen([sys.executable, "-c", FLOAT_SENSOR], stdout=subprocess.DEVNULL,
+                             stderr=subprocess.PIPE, text=True)
+    try:
+        assert ros.spin_until(lambda: alarms and "also offered as std_msgs/msg/Float64 by "
+                              "/float_sensor" in alarms[-1].reason, timeout_s=12.0), \
+            alarms[-1].reason if alarms else "no alarm"
+        feed.harmonic(0.5, 1.0, 0.0, 50.0, rate_hz=5.0)      # a calm sea: OK without it
+        assert ros.spin_until(lambda: alarms[-1].level != AlarmLevel.STALE, timeout_s=10.0), \
+            alarms[-1].reason
+        judged = alarms[-1]
+        assert judged.level == AlarmLevel.OK, judged.reason
+        assert "/float_sensor" in judged.reason and "no heave received" not in judged.reason
+        assert judged.amplitude_m == pytest.approx(0.5, rel=0.05)
+        assert ros.spin_until(lambda: statuses(diags, "alarm")
+                              and statuses(diags, "alarm")[-1].message.startswith("OK")
+                              and "also offered" in statuses(diags, "alarm")[-1].message,
+                              timeout_s=5.0)
+        assert statuses(diags, "alarm")[-1].level == b"\x01"          # WARN: look at it
+    finally:
+        rogue.kill()
+        rogue.wait(timeout=10)
 
 
 def test_two_suites_in_one_namespace_are_reported_loudly(ros, maps):

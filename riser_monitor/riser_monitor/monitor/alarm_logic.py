@@ -378,6 +378,7 @@ class AlarmLogic:
         self.epoch = 0                              # screening discontinuities seen
         self.input_faults: tuple = ()               # faults of the input found on the graph
         self.notes: tuple = ()                      # appended to every reason (another suite...)
+        self.input_notes: tuple = ()                # appended too (a publisher of another type)
         self._stale_heave_s = math.nan              # newest heave when STALE began
         self._fresh_updates = 0                     # judged updates on fresh heave since STALE
         self._judged = False                        # a level other than STALE was ever output
@@ -520,7 +521,8 @@ class AlarmLogic:
                            reason=self._with_notes(verdict.reason), raw_level=AlarmLevel.STALE)
 
     def _with_notes(self, reason: str) -> str:
-        return "; ".join((reason,) + tuple(self.notes)) if self.notes else reason
+        notes = tuple(self.input_notes) + tuple(self.notes)
+        return "; ".join((reason,) + notes) if notes else reason
 
     def _set(self, level: AlarmLevel, now_s: float) -> None:
         if level != self.level:

@@ -5,10 +5,15 @@ and this suite's outputs, and hands plain ``(node, type)`` pairs to these functi
 here imports ROS.  docs/faults.md lists what each finding does to the verdict:
 
 * ``input_faults`` -> the alarm is STALE with this reason (no trustworthy heave):
-  - the heave topic is offered with another message type than ``input_type`` (DDS never
+  - the heave topic is offered ONLY with another message type than ``input_type`` (DDS never
     matches it: the estimator receives nothing and would only say "waiting");
   - more than one node publishes heave of the expected type (two sensors, or two synthetic
     sources): their samples would be mixed into one estimate.
+* ``input_notes`` -> appended to every alarm reason and raises /diagnostics to at least WARN,
+  the verdict itself unchanged: a publisher of another type beside the sensor of the expected
+  type.  DDS does not deliver its messages to this suite, so the sensor's heave is still all
+  the estimator receives; making the alarm STALE would blind the monitor to a working sensor
+  (it did until 2026-12-24).
 * ``suite_notes`` -> appended to every alarm reason and raises /diagnostics to ERROR: another
   node publishes this suite's outputs (a second monitor in the same namespace duplicates the
   alarms and /diagnostics).
@@ -20,17 +25,22 @@ HEAVE_TYPES = {"pointstamped": "geometry_msgs/msg/PointStamped",
                "float64": "std_msgs/msg/Float64"}
 
 
+def _wrong_type(pubs, expected_type):
+    wrong = sorted({(n, ty) for n, ty in pubs if ty != expected_type})
+    types = ", ".join(sorted({ty for _, ty in wrong}))
+    return wrong, types, ", ".join(n for n, _ in wrong)
+
+
 def input_faults(topic: str, publishers, expected_type: str) -> tuple:
-    """Findings on the heave topic; ``publishers``: ``[(node name, type name), ...]``."""
+    """Findings on the heave topic that leave no trustworthy heave (the alarm is STALE);
+    ``publishers``: ``[(node name, type name), ...]``."""
     pubs = list(publishers)
     out = []
-    wrong = sorted({(n, ty) for n, ty in pubs if ty != expected_type})
-    if wrong:
-        types = ", ".join(sorted({ty for _, ty in wrong}))
-        nodes = ", ".join(n for n, _ in wrong)
+    right = sorted(n for n, ty in pubs if ty == expected_type)      # endpoints, not names
+    wrong, types, nodes = _wrong_type(pubs, expected_type)
+    if wrong and not right:
         out.append(f"{topic} is offered as {types} by {nodes}; this suite expects "
                    f"{expected_type} (parameter input_type): no heave received")
-    right = sorted(n for n, ty in pubs if ty == expected_type)      # endpoints, not names
     if len(right) > 1:
         why = ("samples of two sensors would be mixed; keep one" if len(set(right)) == len(right)
                else "one node name twice: two sensors under one name, whose samples would be "
@@ -38,6 +48,19 @@ def input_faults(topic: str, publishers, expected_type: str) -> tuple:
                     "yet (DDS lease, ~20 s)")
         out.append(f"{len(right)} publishers of heave on {topic} ({', '.join(right)}): {why}")
     return tuple(out)
+
+
+def input_notes(topic: str, publishers, expected_type: str) -> tuple:
+    """Findings on the heave topic that leave the verdict standing: publishers of another
+    type beside one of the expected type (never delivered to this suite by DDS)."""
+    pubs = list(publishers)
+    wrong, types, nodes = _wrong_type(pubs, expected_type)
+    right = sorted(n for n, ty in pubs if ty == expected_type)
+    if not (wrong and right):
+        return ()
+    return (f"{topic} is also offered as {types} by {nodes}: not {expected_type}, so never "
+            f"received here; heave from {', '.join(sorted(set(right)))}; stop the other "
+            f"publisher",)
 
 
 def suite_notes(outputs: dict) -> tuple:

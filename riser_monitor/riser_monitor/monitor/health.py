@@ -107,9 +107,11 @@ def simulator_health(*, state, advanced_s: float) -> Health:
                   f"{state.max_deflection_m:.2f} m", values=values)
 
 
-def alarm_health(a, *, another_suite: bool = False) -> Health:
+def alarm_health(a, *, another_suite: bool = False, input_note: bool = False) -> Health:
     """The alarm (AlarmOutput): its level mapped to the diagnostic level, figures as values;
-    ERROR whatever the level when another suite publishes in the namespace."""
+    ERROR whatever the level when another suite publishes in the namespace, at least WARN
+    when the graph shows a fault of the input that leaves the verdict standing
+    (graph_checks.input_notes)."""
     level = AlarmLevel(a.level)
     values = (
         ("level", level.name), ("regime", a.regime_label),
@@ -117,5 +119,8 @@ def alarm_health(a, *, another_suite: bool = False) -> Health:
         ("max_bending_stress_pa", f"{a.max_bending_stress_pa:.4g}"),
         ("stress_utilization", f"{a.stress_utilization:.3f}"),
         ("max_multiplier", f"{a.max_multiplier:.4f}"), ("level_since_s", f"{a.level_since_s:.1f}"))
-    return Health(level=ERROR if another_suite else DIAGNOSTIC_LEVEL[level],
+    diag = ERROR if another_suite else DIAGNOSTIC_LEVEL[level]
+    if input_note and diag == OK:
+        diag = WARN
+    return Health(level=diag,
                   message=f"{level.name}: {a.reason}", values=values)

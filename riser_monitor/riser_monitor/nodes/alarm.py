@@ -10,8 +10,9 @@ the task ``alarm: alarm`` (monitor/health.py ``alarm_health``: level OK/WARN/ERR
 key-values), published on every update and at ``diagnostics_period_s``.
 
 Input faults seen on the ROS graph (monitor/graph_checks.py, every ``diagnostics_period_s``):
-``platform/heave`` offered with another type than ``input_type``, or by two publishers ->
-STALE with that reason; another publisher of ``riser/alarm`` (a second suite in the namespace)
+``platform/heave`` offered only with another type than ``input_type``, or by two publishers
+-> STALE with that reason; a publisher of another type beside the sensor -> named in every
+reason, /diagnostics at least WARN, the verdict unchanged (DDS never delivers it); another publisher of ``riser/alarm`` (a second suite in the namespace)
 -> every reason says so and /diagnostics is ERROR.  From start-up, before any heave estimate
 arrives, the node publishes STALE ("no heave estimate yet" or the input fault): at once, then
 on its timer.  ``riser/alarm`` is transient local with depth 1: a late subscriber gets the
@@ -30,7 +31,7 @@ from .. import conversions, settings
 from ..monitor import health
 from ..monitor.alarm_logic import AlarmLogic
 from ..monitor.chain import DataClock
-from ..monitor.graph_checks import HEAVE_TYPES, input_faults, suite_notes
+from ..monitor.graph_checks import HEAVE_TYPES, input_faults, input_notes, suite_notes
 from . import _common as c
 from ._alarm_handling import AlarmHandling
 from ._diagnostics import DIAGNOSTICS_PERIOD_RANGE_S
@@ -105,7 +106,8 @@ class AlarmNode(ManagedNode):
             self.staleness.reset()
 
     def health(self):
-        return health.alarm_health(self.current, another_suite=bool(self.logic.notes))
+        return health.alarm_health(self.current, another_suite=bool(self.logic.notes),
+                                   input_note=bool(self.logic.input_notes))
 
     def _clock_s(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
@@ -121,12 +123,18 @@ class AlarmNode(ManagedNode):
             return f"{info.node_namespace.rstrip('/')}/{info.node_name}"
 
         pubs = [(fqn(i), i.topic_type) for i in self.get_publishers_info_by_topic(heave)]
-        faults = input_faults(heave, pubs, HEAVE_TYPES[self.input_type])
+        expected = HEAVE_TYPES[self.input_type]
+        faults = input_faults(heave, pubs, expected)
+        heave_notes = input_notes(heave, pubs, expected)
         notes = suite_notes({alarm: [fqn(i) for i in self.get_publishers_info_by_topic(alarm)]})
-        if faults != self.logic.input_faults or notes != self.logic.notes:
+        if (faults, heave_notes, notes) != (self.logic.input_faults, self.logic.input_notes,
+                                            self.logic.notes):
             for line in faults + notes:
                 self.get_logger().error(line)
+            for line in heave_notes:
+                self.get_logger().warning(line)
         self.logic.input_faults = faults
+        self.logic.input_notes = heave_notes
         self.logic.notes = notes
 
     def data_now_s(self) -> float:
