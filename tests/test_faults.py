@@ -418,3 +418,57 @@ def test_the_simulator_follows_one_suites_screened_samples_when_a_second_monitor
     # both suites at one epoch: each sample once
     f = ScreenedFollower()
     assert [f.take(tk, 0, 0.0) for tk in np.repeat(t[:50], 2)] == [True, False] * 50
+
+
+# ---- a frozen sensor (its driver resends the last value) ------------------------------------
+def test_a_frozen_sensor_is_stale_with_its_reason_never_an_alarm_then_warns_again(floquet_map,
+                                                                                 critical):
+    """The sensor repeats its last value from 120 s to 180 s, then recovers.  Its first
+    ``stuck_after_s`` are heave still; then it is an outage whose reason names the frozen
+    value.  Before the screen knew a frozen sensor, the window judged the half-flat record: a
+    fading amplitude, then, its sine fit explaining too little, a "narrow-band sea" of the
+    sine's H_s (8.3 m), which made ALARM "local dynamic buckling possible" at 164 s here (and
+    at ~400 s in the shipped configuration)."""
+    frozen = (T >= 120.0) & (T < 180.0)
+    h = clean(T)
+    h[frozen] = clean(T[frozen][0])
+    pipe = pipeline(floquet_map, critical)
+    alarms, _ = feed(pipe, T, h)
+    assert_no_false_alarm(alarms)
+    tr = transitions(alarms)
+    assert [lv for _, lv, _ in tr] == [AlarmLevel.STALE, AlarmLevel.WARN, AlarmLevel.STALE,
+                                       AlarmLevel.WARN]
+    cfg = HeaveEstimatorConfig()
+    t_stale, _, why = tr[2]
+    assert t_stale - 120.0 <= cfg.stuck_after_s + STALE_AFTER_S + PERIOD_S
+    assert "heave stuck at" in why and "sensor frozen" in why
+    assert f"{clean(T[frozen][0]):.3f} m" in why
+    # 60 s frozen > restart_gap_s: the window restarts when it recovers
+    assert tr[3][0] - 180.0 <= RESTART_RECOVERY_S
+    assert_correct_verdict(alarms[-1])
+    assert pipe.estimator.window.rejected_by_reason["stuck"] > 0
+
+
+@pytest.mark.parametrize("a, omega, step_m", [(0.5, 0.1, 0.01), (3.0, 1.6, 0.001),
+                                              (0.02, 0.5, 0.01)])
+def test_a_quantized_sensor_on_a_real_sea_is_never_taken_for_a_frozen_one(a, omega, step_m):
+    """A sensor that reports in steps of 1 cm or 1 mm repeats values near the crests (a 0.5 m
+    swell at 0.1 rad/s: ~4 s at 1 cm), never for ``stuck_after_s`` (10 s)."""
+    w = HeaveWindow(HeaveEstimatorConfig())
+    t = np.arange(0.0, 600.0, 0.1)
+    for ti, hi in zip(t, step_m * np.round(a * np.sin(omega * t) / step_m)):
+        w.push(ti, hi)
+    assert w.rejected_by_reason["stuck"] == 0
+
+
+def test_a_sensor_sending_only_nonsense_is_stale_and_the_reason_says_what_it_sent():
+    """NaN and heave in millimetres (beyond 50 m): nothing is accepted, and the estimate says
+    what came instead of heave."""
+    w = HeaveWindow(HeaveEstimatorConfig())
+    for k in range(300):
+        w.push(0.1 * k, math.sin(0.16 * k))
+    for k in range(300, 330):
+        w.push(0.1 * k, math.nan if k % 2 else 1000.0 * (1.5 + math.sin(0.16 * k)))
+    est = w.estimate(now_s=33.0)
+    assert "sensor: 15 samples NaN/inf; 15 samples beyond +-50 m (units?)" in est.reason
+    assert est.age_s == pytest.approx(33.0 - 29.9)

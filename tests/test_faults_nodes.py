@@ -135,6 +135,27 @@ def test_a_publisher_of_another_type_beside_the_sensor_does_not_blind_the_monito
         rogue.wait(timeout=10)
 
 
+def test_a_frozen_sensor_makes_the_live_alarm_stale_and_says_so(ros, maps):
+    """The real nodes: heave, then its last value resent for 30 s of data time.  The alarm
+    turns STALE with the frozen value in its reason (the rejected samples are data time
+    passing without heave: the estimate's age grows with their stamps)."""
+    nodes = build(ros, maps[0])
+    alarms = alarms_of(ros)
+    feed = HeaveFeeder(ros, input_node=nodes["heave_estimator"])
+    feed.wait_matched(chain=True)
+    feed.harmonic(0.5, 1.0, 0.0, 50.0, rate_hz=5.0)
+    assert ros.spin_until(lambda: alarms and alarms[-1].level == AlarmLevel.OK, timeout_s=10.0)
+    frozen = 0.5 * np.sin(1.0 * 49.8)
+    for t in np.arange(50.0, 80.0, 0.2):
+        feed.send(t, frozen)
+    assert ros.spin_until(lambda: alarms[-1].level == AlarmLevel.STALE
+                          and "heave stuck at" in alarms[-1].reason, timeout_s=10.0), \
+        alarms[-1].reason
+    assert f"heave stuck at {frozen:.3f} m" in alarms[-1].reason and "no heave for" in \
+        alarms[-1].reason
+    assert all(a.level in (AlarmLevel.OK, AlarmLevel.STALE) for a in alarms)
+
+
 def test_two_suites_in_one_namespace_are_reported_loudly(ros, maps):
     from diagnostic_msgs.msg import DiagnosticArray
     first = build(ros, maps[0])

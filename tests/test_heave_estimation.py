@@ -40,6 +40,25 @@ def test_harmonic_heave_estimated_within_two_percent_after_one_window(a, omega):
     assert est.rejected_count == 0 and est.sample_count == t.size
 
 
+@pytest.mark.parametrize("drift_m_s", [0.002, 0.01, -0.02])
+def test_a_drifting_sensor_gives_the_sine_it_carries(drift_m_s):
+    """A linear drift (sensor drift, tide, a draft change) is detrended, as oceanographers
+    detrend a record: the sine's amplitude, frequency and variance share are those without it
+    (0.5 m at 1.6 rad/s on +0.01 m/s had R^2 0.3 and was judged as a 1.44 m sea)."""
+    cfg = HeaveEstimatorConfig()
+    t = np.arange(0.0, cfg.window_s + 1e-9, 0.1)
+    clean = HarmonicHeave(amplitude_m=0.5, frequency_rad_s=1.6, phase_rad=0.7).heave_m(t)
+    plain = _fill(HeaveWindow(cfg), t, clean)
+    est = _fill(HeaveWindow(cfg), t, clean + drift_m_s * t)
+    assert est.valid, est.reason
+    assert est.amplitude_m == pytest.approx(0.5, rel=1e-6)
+    assert est.frequency_rad_s == pytest.approx(1.6, rel=1e-6)
+    assert est.harmonic_fraction > 0.999
+    assert est.significant_amplitude_m == pytest.approx(plain.significant_amplitude_m, rel=1e-3)
+    # the mean is the window's mean level, as without the trend term
+    assert est.mean_m == pytest.approx(float(np.mean(clean + drift_m_s * t)), abs=1e-3)
+
+
 def test_noisy_harmonic_within_two_percent():
     src = HarmonicHeave(amplitude_m=3.0, frequency_rad_s=1.6, noise_std_m=0.3, seed=4)
     cfg = HeaveEstimatorConfig(window_s=120.0)

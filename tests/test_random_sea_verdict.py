@@ -156,6 +156,22 @@ def test_harmonic_heave_is_classified_harmonic_and_judged_as_before(a, omega, re
     assert alarm.stability.amplitude_m == alarm.estimate.amplitude_m
 
 
+def test_a_harmonic_on_a_slow_drift_is_still_judged_as_the_harmonic():
+    """+0.01 m/s of drift under 0.5 m at 1.6 rad/s: classified harmonic and judged at the sine's
+    0.5 m (until 2026-12-24: a "narrow-band sea, H_s 1.44 m" judged at a = 0.72 m)."""
+    pipe = MonitorPipeline(PARAMS, config(estimate_period_s=2.0))
+    t = np.arange(0.0, 400.0, 0.2)
+    src = HarmonicHeave(amplitude_m=0.5, frequency_rad_s=1.6, noise_std_m=0.02, seed=1)
+    out = pipe.run(t, src.sample(t) + 0.01 * t)
+    ss = [o for o in out if isinstance(o, SeaState)]
+    al = [o for o in out if isinstance(o, AlarmOutput)]
+    judged = [(s, x) for s, x in zip(ss, al) if x.level != AlarmLevel.STALE]
+    assert judged and judged[0][1].stamp_s <= 75.0
+    assert all(s.heave_class == HeaveClass.HARMONIC for s, _ in judged)
+    assert al[-1].level == AlarmLevel.OK and al[-1].regime == Regime.STABLE
+    assert pipe.alarm.stability.amplitude_m == pytest.approx(0.5, rel=0.02)
+
+
 # ---- a harmonic whose amplitude and frequency ramp (the build_up bag) ----------------------
 def test_a_ramping_harmonic_stays_harmonic_and_is_judged_at_its_current_amplitude():
     """build_up (0.5 -> 3.0 m at 1.6 rad/s -> 4.5 m at 1.5 rad/s, holds 120 s, ramps 60 s):

@@ -178,8 +178,10 @@ def judge(policy: AlarmPolicy, yield_stress_pa: float, now_s: float,
     age = now_s - last_heave_s if math.isfinite(last_heave_s) else now_s - estimate.stamp_s
     if age > policy.stale_after_s:
         why = f"no heave for {age:.1f} s"
-        if estimate.reason and "stamps:" in estimate.reason:
-            why += " (" + estimate.reason[estimate.reason.index("stamps:"):] + ")"
+        marks = [estimate.reason.index(m) for m in ("sensor:", "stamps:")
+                 if estimate.reason and m in estimate.reason]
+        if marks:
+            why += " (" + estimate.reason[min(marks):] + ")"
         return Verdict(AlarmLevel.STALE, Regime.UNKNOWN, why)
     if not estimate.valid:
         why = estimate.reason or (f"{estimate.sample_count} samples in the window, quality "

@@ -4,13 +4,18 @@ The monitor looks the riser up in maps over the harmonic-heave plane (Omega, a) 
 paper (section 3.3: 0.1 <= Omega <= 2.2 rad/s, 0 <= a <= 5 m, heave h(t) = a sin(Omega t),
 positive UP).  This module turns a stream of raw heave samples ``(t_s, h_m)`` into
 
-* the dominant harmonic ``h(t) ~ mean + a sin(Omega t + phase)``: coarse frequency from the
-  peak of a zero-padded, Hann-windowed FFT of the record resampled at its median spacing
-  (parabolic sub-bin refinement), then a bounded scalar search of the least-squares sine-fit
-  residual over frequency ON THE RAW, possibly uneven samples (gaps and a changed sample
-  rate need no resampling there); amplitude, phase and mean from that linear fit;
-* the irregular-sea figures: significant amplitude ``2 std(h)`` (= H_s / 2, time-weighted)
-  and the peak frequency of the band-smoothed periodogram (parabolic refinement);
+* the dominant harmonic ``h(t) ~ mean + b t + a sin(Omega t + phase)``: coarse frequency from
+  the peak of a zero-padded, Hann-windowed FFT of the detrended record resampled at its
+  median spacing (parabolic sub-bin refinement), then a bounded scalar search of the
+  least-squares sine-fit residual over frequency ON THE RAW, possibly uneven samples (gaps and
+  a changed sample rate need no resampling there); amplitude, phase and mean from that linear
+  fit.  The linear trend ``b t`` (a slow drift of the sensor, the tide, a draft change) is
+  part of the fit, as oceanographers detrend a record before its analysis: a 0.5 m sine on
+  a +0.01 m/s drift was a "narrow-band sea, H_s 1.44 m" judged at a = 0.72 m until
+  2026-12-24 (R^2 0.3 of a sine fit about a constant);
+* the irregular-sea figures: significant amplitude ``2 std(h)`` (= H_s / 2, time-weighted,
+  about the record's linear trend) and the peak frequency of the band-smoothed periodogram
+  (parabolic refinement);
 * data-quality figures (sample count, rejections, median rate, longest gap, quality).
 
 Sample screening (``HeaveWindow.push``) lives in :mod:`.screening`; every rejection is counted
@@ -83,6 +88,9 @@ class HeaveEstimatorConfig:
                                       description="consistent samples that confirm a clock jump")
     restart_gap_s: float = setting(20.0, unit="s", minimum=0.0, exclusive_minimum=True,
                                    description="an outage longer than this restarts the window")
+    stuck_after_s: float = setting(10.0, unit="s", minimum=0.0, exclusive_minimum=True,
+                                   description="heave repeating one value exactly for longer "
+                                   "is a frozen sensor: rejected (stuck) until it changes")
     max_input_rate_hz: float = setting(25.0, unit="Hz", minimum=0.0, exclusive_minimum=True,
                                        description="faster heave is thinned to this rate before "
                                        "screening (first sample per bin: no added latency)")
@@ -130,25 +138,42 @@ def harmonic_share(amplitude_m: float, significant_amplitude_m: float) -> float:
 
 
 def sine_fit(t: np.ndarray, h: np.ndarray, omega: float):
-    """Linear least squares of h ~ c0 + c1 sin(omega t) + c2 cos(omega t).
+    """Linear least squares of h ~ c0 + c1 sin(omega t) + c2 cos(omega t) + c3 t.
 
-    Solved through the 3 x 3 normal equations (the fit runs ~20 times per estimate; ~5x
-    faster than ``lstsq`` on the design matrix); ``lstsq`` takes over when they are
-    ill-conditioned (less than about a period in the record).  Returns ``(coefficients,
-    residual sum of squares)``, the residual summed explicitly (no cancellation).
+    ``t`` relative to a point of the record (the estimator passes t - t_newest, so ``c0`` is
+    the trend line's level at the newest sample and ``c3`` its slope [m/s]).  Solved through
+    the 4 x 4 normal equations (the fit runs ~20 times per estimate; ~5x faster than
+    ``lstsq`` on the design matrix); ``lstsq`` takes over when they are ill-conditioned (less
+    than about a period in the record).  Returns ``(coefficients, residual sum of squares)``,
+    the residual summed explicitly (no cancellation).
     """
     x = omega * t
     sn, cs = np.sin(x), np.cos(x)
+    scale = float(np.abs(t).max()) if t.size else 0.0
+    u = t / scale if scale > 0 else t              # the trend column of order 1 (conditioning)
     ss, sc = float(sn @ sn), float(sn @ cs)
     s1, c1 = float(sn.sum()), float(cs.sum())
-    gram = np.array([[float(t.size), s1, c1], [s1, ss, sc], [c1, sc, float(t.size) - ss]])
-    rhs = np.array([float(h.sum()), float(sn @ h), float(cs @ h)])
+    u1, uu, us, uc = float(u.sum()), float(u @ u), float(u @ sn), float(u @ cs)
+    gram = np.array([[float(t.size), s1, c1, u1], [s1, ss, sc, us],
+                     [c1, sc, float(t.size) - ss, uc], [u1, us, uc, uu]])
+    rhs = np.array([float(h.sum()), float(sn @ h), float(cs @ h), float(u @ h)])
     if np.linalg.cond(gram) < 1e8:
         coef = np.linalg.solve(gram, rhs)
     else:
-        coef, *_ = np.linalg.lstsq(np.column_stack((np.ones_like(t), sn, cs)), h, rcond=None)
-    r = h - coef[0] - coef[1] * sn - coef[2] * cs
+        coef, *_ = np.linalg.lstsq(np.column_stack((np.ones_like(t), sn, cs, u)), h,
+                                   rcond=None)
+    r = h - coef[0] - coef[1] * sn - coef[2] * cs - coef[3] * u
+    if scale > 0:
+        coef[3] /= scale
     return coef, float(r @ r)
+
+
+def _trend(t: np.ndarray, h: np.ndarray, w: np.ndarray) -> tuple[float, float]:
+    """(level at t = 0, slope) of the weighted least-squares line through ``(t, h)``."""
+    tm, hm = float(w @ t), float(w @ h)
+    var_t = float(w @ (t - tm) ** 2)
+    slope = float(w @ ((t - tm) * (h - hm))) / var_t if var_t > 0 else 0.0
+    return hm - slope * tm, slope
 
 
 def _parabolic_peak(y: np.ndarray, i: int) -> float:
@@ -188,8 +213,9 @@ def estimate_window(t: np.ndarray, h: np.ndarray, cfg: HeaveEstimatorConfig,
     w[:-1] += 0.5 * dtc
     w[1:] += 0.5 * dtc
     w /= w.sum()
-    mean_w = float(w @ h)
-    std_w = float(math.sqrt(max(w @ (h - mean_w) ** 2, 0.0)))
+    level0, slope = _trend(tr, h, w)                 # the record's linear trend (detrending)
+    line = level0 + slope * tr
+    std_w = float(math.sqrt(max(w @ (h - line) ** 2, 0.0)))
 
     # coarse spectrum: zero-padded, Hann-windowed FFT of the record linearly resampled at
     # the median spacing (interpolation bridges gaps here only; the fit below uses raw samples)
@@ -198,7 +224,7 @@ def estimate_window(t: np.ndarray, h: np.ndarray, cfg: HeaveEstimatorConfig,
     n_u = max(int(round(span / median_dt)) + 1, 8)
     tu = np.linspace(tr[0], 0.0, n_u)
     du = span / (n_u - 1) if n_u > 1 else median_dt
-    hu = np.interp(tu, tr, h) - mean_w
+    hu = np.interp(tu, tr, h) - (level0 + slope * tu)
     nfft = 1 << int(math.ceil(math.log2(cfg.oversampling * n_u)))
     spec = np.abs(np.fft.rfft(hu * np.hanning(n_u), nfft)) ** 2
     omegas = 2.0 * math.pi * np.fft.rfftfreq(nfft, du)
@@ -220,8 +246,12 @@ def estimate_window(t: np.ndarray, h: np.ndarray, cfg: HeaveEstimatorConfig,
     coef, rss = sine_fit(tr, h, omega)
     amp = float(math.hypot(coef[1], coef[2]))
     phase = float(math.atan2(coef[2], coef[1]))
-    tss = float(((h - h.mean()) ** 2).sum())
+    # R^2 of the sine among what the trend line leaves (the record detrended)
+    tss = float(((h - line) ** 2).sum())
     r2 = float(np.clip(1.0 - rss / tss, 0.0, 1.0)) if tss > 0 else 0.0
+    # the mean: the fitted trend's level averaged over the window (time-weighted), i.e. the
+    # window's mean level as before the trend term; it sets the offset the model is driven by
+    mean = float(coef[0] + coef[3] * float(w @ tr))
 
     # peak frequency of the band-smoothed periodogram (Welch-like variance reduction)
     nb = max(1, int(round(cfg.smoothing_bins * cfg.oversampling))) | 1
@@ -244,7 +274,7 @@ def estimate_window(t: np.ndarray, h: np.ndarray, cfg: HeaveEstimatorConfig,
         reasons.append(f"quality {quality:.2f} < {cfg.min_quality:.2f}")
     return HeaveEstimate(
         stamp_s=stamp, amplitude_m=amp, frequency_rad_s=omega, period_s=2.0 * math.pi / omega,
-        mean_m=float(coef[0]), phase_rad=phase, significant_amplitude_m=2.0 * std_w,
+        mean_m=mean, phase_rad=phase, significant_amplitude_m=2.0 * std_w,
         peak_frequency_rad_s=peak, window_s=cfg.window_s, sample_count=n,
         rejected_count=rejected_count, rejected_total=rejected_total, sample_rate_hz=rate,
         gap_s=longest_gap, coverage=coverage, harmonic_fraction=r2, quality=quality,
@@ -276,11 +306,18 @@ class HeaveWindow(SampleScreen):
 
     def annotate(self, est: HeaveEstimate, now_s: float | None, newest_s: float) -> HeaveEstimate:
         """The estimate with the screening's figures: age, rejections by reason, stamp faults
-        and the latest discontinuity in the reason."""
+        and the latest discontinuity in the reason.  The age runs from the newest ACCEPTED
+        sample to ``now_s``, or without it to the newest in-order stamp (samples rejected at
+        later stamps, e.g. a frozen sensor's, are data time passing without heave)."""
         age = 0.0
+        if now_s is None and math.isfinite(self._newest_t):
+            now_s = self._newest_t
         if now_s is not None and math.isfinite(now_s) and math.isfinite(newest_s):
             age = max(0.0, now_s - newest_s)
         notes = [est.reason] if est.reason else []
+        sensor = self.sensor_note()
+        if sensor:
+            notes.append("sensor: " + sensor)
         stamp = self.stamp_note()
         if stamp:
             notes.append("stamps: " + stamp)

@@ -16,6 +16,13 @@ screens one raw sample ``(t_s, h_m)``, in this order, every rejection counted by
    from it (``clock_jump_samples`` consistent samples) the jump is real (a clock jump or the end
    of an outage) and they are accepted; if the stream goes on at the old clock instead, the far
    stamp was an outlier                                             -> ``stamp_outlier``
+5a. the heave value repeated EXACTLY (bit for bit) for more than ``stuck_after_s`` (10 s) and
+   ``STUCK_MIN_SAMPLES`` samples: a frozen sensor (its driver resends the last value)
+                                                                      -> ``stuck``
+   (real heave never repeats a float for seconds: a 1 cm-quantized 0.5 m sine at 0.1 rad/s
+   holds one value ~4 s at its crests; a dead calm below the resolution is "flat" anyway).
+   The run's first ``stuck_after_s`` are accepted (as normal heave, before it can be told
+   apart); after that the stream counts as an outage, whose reason names the frozen value.
 6. physically bounded motion, against the last accepted samples ``(t0, h0), (t1, h1)``
    (platform heave cannot jump metres in 0.1 s):
 
@@ -60,7 +67,10 @@ from typing import Any
 import numpy as np
 
 REJECT_REASONS = ("nonfinite", "bad_stamp", "out_of_range", "duplicate", "out_of_order",
-                  "stamp_outlier", "rate", "acceleration", "spike")
+                  "stamp_outlier", "rate", "acceleration", "spike", "stuck")
+
+#: samples of one repeated value, at least, before a run counts as a frozen sensor
+STUCK_MIN_SAMPLES = 10
 
 #: reasons that say the STAMPS are wrong (named in the estimate's reason)
 STAMP_REASONS = ("bad_stamp", "duplicate", "out_of_order", "stamp_outlier")
@@ -102,6 +112,7 @@ class SampleScreen:
         self.last_rejected_stamp_s = math.nan
         self.epoch = 0                           # incremented at every discontinuity
         self.discontinuities: list = []          # [(t_s, description)] newest last (<= 20)
+        self._same = (math.nan, math.nan, 0)     # (value, first stamp, count) of the last run
 
     # ---- screening -----------------------------------------------------------
     def _reject(self, reason: str, t_s: float) -> None:
@@ -309,11 +320,26 @@ class SampleScreen:
             out.extend(self._push_in_order(t, h))
         return out
 
+    def _stuck(self, t_s: float, h_m: float) -> bool:
+        """The run of exactly repeated values (5a) is longer than a real sea makes it."""
+        value, since, count = self._same
+        if h_m == value:
+            self._same = (value, since, count + 1)
+            return count + 1 >= STUCK_MIN_SAMPLES and t_s - since > self.config.stuck_after_s
+        self._same = (h_m, t_s, 1)
+        return False
+
     def _push_in_order(self, t_s: float, h_m: float) -> list:
         cfg = self.config
+        if self._stuck(t_s, h_m):
+            self._newest_t = t_s
+            self._reject("stuck", t_s)
+            return []
         if self._t and t_s - self._t[-1] > cfg.restart_gap_s:
             # a long outage: a fit across the hole is not trustworthy, start afresh
-            self._restart(t_s, f"outage of {t_s - self._t[-1]:.1f} s")
+            stuck = self.rejected_since_accept["stuck"]
+            self._restart(t_s, f"outage of {t_s - self._t[-1]:.1f} s" + (
+                f" ({stuck} samples of a frozen sensor rejected)" if stuck else ""))
         self._newest_t = t_s
         why, physical = self._suspicion(t_s, h_m)
         if why:
@@ -362,6 +388,25 @@ class SampleScreen:
     def rejected_counts(self) -> tuple:
         """((reason, count), ...) of the rejections since start, non-zero ones only."""
         return tuple((k, v) for k, v in self.rejected_by_reason.items() if v)
+
+    def sensor_note(self) -> str:
+        """Faults of the VALUES seen since the last accepted sample, in words ('' when none):
+        a frozen sensor, NaN/inf, impossible heave, physically impossible motion."""
+        bad = self.rejected_since_accept
+        notes = []
+        if bad["stuck"]:
+            value, since, _ = self._same
+            notes.append(f"heave stuck at {value:.3f} m since {since:.1f} s ({bad['stuck']} "
+                         "samples rejected: sensor frozen?)")
+        if bad["nonfinite"]:
+            notes.append(f"{bad['nonfinite']} samples NaN/inf")
+        if bad["out_of_range"]:
+            notes.append(f"{bad['out_of_range']} samples beyond +-{self.config.max_abs_heave_m:g} m"
+                         " (units?)")
+        motion = sum(bad[k] for k in ("rate", "acceleration", "spike"))
+        if motion:
+            notes.append(f"{motion} samples of impossible motion (rate, acceleration, spike)")
+        return "; ".join(notes)
 
     def stamp_note(self) -> str:
         """A stamp fault seen since the last accepted sample, in words ('' when none)."""
