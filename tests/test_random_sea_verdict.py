@@ -278,3 +278,39 @@ def test_a_sensor_dropping_out_every_30_s_keeps_the_sea_state_and_its_verdict():
     late = [a.level for a in alarms if a.stamp_s > 1300.0]
     late_clean = [a.level for a in clean_alarms if a.stamp_s > 1300.0]
     assert changes(late) <= 1 and set(late) == set(late_clean)
+
+
+# ---- local-buckling events without teeth (the extensible riser's riding waves) ---------------
+def test_events_of_shallow_troughs_with_a_small_response_are_an_early_warning_not_an_alarm():
+    """The shipped (extensible) riser in a 1.5 m heave sea at T_p 6.3 s: its random-heave map
+    counts local-buckling events in ~1/3 of the realizations (short riding waves near the first
+    axial resonance meet the per-wave criterion), with a 99 % max stress of ~20 MPa and troughs
+    far above a_cr.  That read ALARM "local dynamic buckling possible" until 2026-12-24; it is
+    WARN, saying why.  The same events with a large response, or with troughs beyond a_cr to
+    be expected, stay ALARM."""
+    params = replace(PARAMS, tension_model="extensible")
+    pipe = MonitorPipeline(params, config(estimate_period_s=10.0))
+    t = np.arange(0.0, 700.0, 0.5)
+    src = IrregularHeave(hs_m=1.5, tp_s=6.3, gamma=1.0, seed=5, rao_natural_period_s=1.0,
+                         rao_damping_ratio=0.7)
+    out = pipe.run(t, src.heave_m(t))
+    last = [o for o in out if isinstance(o, AlarmOutput)][-1]
+    alarm = pipe.alarm
+    r = alarm.stability.sea_response
+    assert r.answered and r.p_buckling >= AlarmPolicy().alarm_probability
+    assert r.stress_q99_pa < 0.25 * params.yield_stress_pa
+    assert last.level == AlarmLevel.WARN and "early warning, not local buckling" in last.reason
+
+    def level(**response):
+        st = replace(alarm.stability, sea_response=replace(r, **response))
+        return judge(alarm.policy, alarm.yield_stress_pa, last.stamp_s, alarm.estimate, st,
+                     None, last_heave_s=last.stamp_s, sea_state=alarm.sea_state)
+    assert level().level == AlarmLevel.WARN
+    big = level(stress_q99_pa=0.3 * params.yield_stress_pa)
+    assert big.level == AlarmLevel.ALARM and "local dynamic buckling possible" in big.reason
+    deep = replace(alarm.sea_state, extremes=replace(alarm.sea_state.extremes,
+                                                     probability_in_horizon=0.5))
+    st = alarm.stability
+    v = judge(alarm.policy, alarm.yield_stress_pa, last.stamp_s, alarm.estimate, st, None,
+              last_heave_s=last.stamp_s, sea_state=deep)
+    assert v.level == AlarmLevel.ALARM

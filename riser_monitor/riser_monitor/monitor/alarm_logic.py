@@ -37,7 +37,10 @@ disagrees beyond its confidence interval) and its short-term extremes of the set
            local dynamic buckling: super-critical for a narrow-band sea whose harmonic
            equivalent (H_s/2, omega_p) is Floquet-unstable above 0.5 rad/s, else
            sub-critical), or utilization > ``alarm_utilization``.
-* WARN     ``p >= warn_probability`` (0.01); a narrow-band sea whose harmonic-equivalent point
+* WARN     ``p >= warn_probability`` (0.01); local-buckling events of the response that have
+           no teeth (``minor_events``: the static criterion and P(yield) below
+           ``alarm_probability``, the 99 % max stress below ``warn_utilization``: the
+           extensible riser's short riding waves); a narrow-band sea whose harmonic-equivalent point
            is Floquet-unstable (regime parametric resonance, "harmonic equivalent");
            utilization > ``warn_utilization``; a narrow-band equivalent point outside the map.
 * OK       otherwise.
@@ -302,11 +305,41 @@ def random_sea_probability(sea_state: SeaState, stability: StabilityResult | Non
     return max(pb, r.p_yield), pb, r.source, words
 
 
+def minor_events(policy: AlarmPolicy, yield_stress_pa: float, sea_state: SeaState,
+                 stability: StabilityResult | None, p_event: float) -> bool:
+    """Local-buckling events of the random-heave response that are an early warning only.
+
+    The event criterion (physics/nonlinear/ensemble.py) is the harmonic classifier's applied
+    to each zero-crossing wave at the wave's own frequency.  For the extensible riser the
+    tension fluctuation of a short riding wave is amplified toward the bed near the first
+    axial resonance (g(L, omega) = 4-5 at 3-4 rad/s), so troughs of 0.6-0.7 m meet criteria
+    (a) and (b) there: the shipped map gives P(event) 0.9 at H_s 2.5 m, T_p 5 s with a median
+    max stress of 44 MPa, and a 1.5 m sea at T_p 6.3 s read ALARM "local dynamic buckling
+    possible" with a 99 % max stress of 21 MPa (2026-12-24).  Such events are not ALARM when
+    all of these hold: P(event) reaches ``alarm_probability``; the static criterion (troughs
+    deeper than the static a_cr within its horizon) stays below ``alarm_probability``; the
+    response's 99 % max stress stays below ``warn_utilization`` of yield; P(yield) stays
+    below ``alarm_probability``.  The verdict is then WARN, saying so."""
+    r = stability.sea_response if stability is not None else None
+    if r is None or not r.answered or not p_event >= policy.alarm_probability:
+        return False
+    p_static = sea_state.extremes.probability_in_horizon
+    return (math.isfinite(r.stress_q99_pa)
+            and r.stress_q99_pa < policy.warn_utilization * yield_stress_pa
+            and math.isfinite(p_static) and p_static < policy.alarm_probability
+            and not r.p_yield >= policy.alarm_probability)
+
+
 def judge_random_sea(policy: AlarmPolicy, yield_stress_pa: float, sea_state: SeaState,
                      stability: StabilityResult | None, state: RiserStateSummary | None,
                      simulated_stress_pa: float = math.nan, fatigue=None) -> Verdict:
     """The raw level of a random sea (policy in the module docstring)."""
     p, p_event, source, troughs = random_sea_probability(sea_state, stability)
+    minor = minor_events(policy, yield_stress_pa, sea_state, stability, p_event)
+    if minor:
+        # events without teeth: not the ALARM of local buckling (the early warning below)
+        r = stability.sea_response
+        p, p_event = (r.p_yield if math.isfinite(r.p_yield) else 0.0), 0.0
     narrow = sea_state.basis_class == HeaveClass.NARROW_BAND
     # the harmonic-equivalent Floquet point counts for a narrow-band sea only
     eq = stability if (narrow and stability is not None) else None
@@ -348,6 +381,12 @@ def judge_random_sea(policy: AlarmPolicy, yield_stress_pa: float, sea_state: Sea
         return v(AlarmLevel.ALARM, f"{what}: {troughs}")
     if math.isfinite(util) and util > policy.alarm_utilization:
         return v(AlarmLevel.ALARM, f"simulated bending stress {util:.2f} of yield")
+    if minor:
+        r = stability.sea_response
+        return v(AlarmLevel.WARN, f"local-buckling criterion met in {r.p_buckling:.2f} of the "
+                 f"realizations, with troughs above a_cr and a small response (99 % max stress "
+                 f"{r.stress_q99_pa / 1e6:.3g} MPa < {policy.warn_utilization:g} of sigma_y): an "
+                 f"early warning, not local buckling: {troughs}")
     if p >= policy.warn_probability:
         return v(AlarmLevel.WARN, troughs)
     if regime == Regime.PARAMETRIC_RESONANCE:
