@@ -128,20 +128,27 @@ def test_chain_counts_damage_that_grows_like_the_stress_range_to_the_slope():
     doubling a on the m = 5 slope multiplies the damage rate by ~2^5 = 32."""
     rates = {}
     for a in (0.5, 1.0):
+        # a rate window of ~32 cycles: one half cycle in or out of it is 1.6 % of the rate (the
+        # drive filter's 0.33 s delay moved a 100 s window's rate by 7 %)
         cfg = MonitorConfig(segments=100, stations=11, lookahead="none", subtract_mean=False,
-                            fatigue=FatigueConfig(rate_window_s=100.0, count_period_s=5.0))
+                            fatigue=FatigueConfig(rate_window_s=200.0, count_period_s=5.0))
         st = SimulatorStage(INEXT, cfg)
-        out = drive(st, a, 1.0, 0.0, 120.0)
+        out = drive(st, a, 1.0, 0.0, 220.0)
         assert out and isinstance(out[-1], FatigueSummary)
         last = out[-1]
         assert last.max_damage > 0 and math.isfinite(last.max_damage_rate_per_year)
         assert last.damage.shape == last.depth_m.shape == (11,)
         rates[a] = last.max_damage_rate_per_year
-        # independent estimate: cycles per year x 1 / N(2 k a / A) with the D-cp m = 5 slope
+        # independent estimate: cycles x 1 / N(2 k a / A) with the D-cp m = 5 slope.  The damage
+        # so far is that of the closed cycles: 220 s / T = 35.0 periods, the last one open and
+        # the first from rest (measured 33.7 cycles' worth)
         rng_mpa = 2 * INEXT.k_n_m * a / INEXT.steel_area_m2 / 1e6
+        per_cycle = 1.0 / 10 ** (15.606 - 5 * math.log10(rng_mpa))
+        assert 33.0 < last.max_damage / per_cycle < 35.0
+        # the rate over the window counts whole closed cycles inside it (one of ~32 is 3 %;
+        # the drive filter's 0.33 s delay moves which): within 15 % of cycles per year / N
         per_year = 365.25 * 86400 * 1.0 / (2 * math.pi)
-        expect = per_year / 10 ** (15.606 - 5 * math.log10(rng_mpa))
-        assert last.max_damage_rate_per_year == pytest.approx(expect, rel=0.1)
+        assert last.max_damage_rate_per_year == pytest.approx(per_year * per_cycle, rel=0.15)
     assert rates[1.0] / rates[0.5] == pytest.approx(32.0, rel=0.1)
 
 

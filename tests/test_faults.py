@@ -128,10 +128,12 @@ def test_clean_sea_gives_warn_parametric_resonance(clean_run):
 
 def test_one_unscreened_spike_would_raise_a_false_alarm(floquet_map, critical, clean_run):
     """The rows can fail: with the physical bounds and the Hampel test switched off (the old
-    screen: the robust band of the whole window, ~19 m for this sea) one +10 m sample reaches
-    the model and its bending stress says ALARM."""
+    screen: the robust band of the whole window, ~19 m for this sea) a +10 m burst of half a
+    second reaches the model and its bending stress says ALARM.  (One +10 m sample did so
+    until the model's drive was low-passed to the heave band, 2026-12-24.)"""
     h = clean(T)
-    h[np.argmin(np.abs(T - 150.0))] += 10.0
+    i = int(np.argmin(np.abs(T - 150.0)))
+    h[i:i + 5] += 10.0
     pipe = pipeline(floquet_map, critical, max_heave_rate_m_s=1e6, max_heave_accel_m_s2=1e6,
                     hampel_threshold=1e6)
     alarms, states = feed(pipe, T, h)
@@ -423,9 +425,9 @@ def test_the_simulator_follows_one_suites_screened_samples_when_a_second_monitor
 # ---- a frozen sensor (its driver resends the last value) ------------------------------------
 def test_a_frozen_sensor_is_stale_with_its_reason_never_an_alarm_then_warns_again(floquet_map,
                                                                                  critical):
-    """The sensor repeats its last value from 120 s to 180 s, then recovers.  Its first
-    ``stuck_after_s`` are heave still; then it is an outage whose reason names the frozen
-    value.  Before the screen knew a frozen sensor, the window judged the half-flat record: a
+    """The sensor repeats its last value from 120 s to 180 s, then recovers.  A repeated value
+    is no new heave ("held"): an outage, which after ``stuck_after_s`` is named a frozen sensor
+    with its value.  Before the screen knew a frozen sensor, the window judged the half-flat record: a
     fading amplitude, then, its sine fit explaining too little, a "narrow-band sea" of the
     sine's H_s (8.3 m), which made ALARM "local dynamic buckling possible" at 164 s here (and
     at ~400 s in the shipped configuration)."""
@@ -440,9 +442,13 @@ def test_a_frozen_sensor_is_stale_with_its_reason_never_an_alarm_then_warns_agai
                                        AlarmLevel.WARN]
     cfg = HeaveEstimatorConfig()
     t_stale, _, why = tr[2]
-    assert t_stale - 120.0 <= cfg.stuck_after_s + STALE_AFTER_S + PERIOD_S
-    assert "heave stuck at" in why and "sensor frozen" in why
-    assert f"{clean(T[frozen][0]):.3f} m" in why
+    # a repeated value is no new heave: STALE as for an outage, then named a frozen sensor
+    assert t_stale - 120.0 <= STALE_AFTER_S + PERIOD_S + 0.1
+    assert f"repeat {clean(T[frozen][0]):.3f} m (held" in why
+    later = [a for a in alarms if 120.0 + cfg.stuck_after_s + 1.0 < a.stamp_s < 180.0]
+    assert later and all("heave stuck at" in a.reason and "sensor frozen" in a.reason
+                         for a in later)
+    assert f"{clean(T[frozen][0]):.3f} m" in later[-1].reason
     # 60 s frozen > restart_gap_s: the window restarts when it recovers
     assert tr[3][0] - 180.0 <= RESTART_RECOVERY_S
     assert_correct_verdict(alarms[-1])
@@ -453,12 +459,32 @@ def test_a_frozen_sensor_is_stale_with_its_reason_never_an_alarm_then_warns_agai
                                               (0.02, 0.5, 0.01)])
 def test_a_quantized_sensor_on_a_real_sea_is_never_taken_for_a_frozen_one(a, omega, step_m):
     """A sensor that reports in steps of 1 cm or 1 mm repeats values near the crests (a 0.5 m
-    swell at 0.1 rad/s: ~4 s at 1 cm), never for ``stuck_after_s`` (10 s)."""
+    swell at 0.1 rad/s: ~4 s at 1 cm), never for ``stuck_after_s`` (10 s); the repeats are
+    dropped as held (no new value), and the estimate is the sine's."""
     w = HeaveWindow(HeaveEstimatorConfig())
     t = np.arange(0.0, 600.0, 0.1)
     for ti, hi in zip(t, step_m * np.round(a * np.sin(omega * t) / step_m)):
         w.push(ti, hi)
     assert w.rejected_by_reason["stuck"] == 0
+    est = w.estimate()
+    assert est.valid and est.amplitude_m == pytest.approx(a, rel=0.05, abs=step_m)
+    assert est.frequency_rad_s == pytest.approx(omega, rel=0.02)
+
+
+def test_a_sensor_that_updates_at_1_hz_and_resends_at_10_hz_is_judged_on_its_updates(
+        floquet_map, critical):
+    """Sample-and-hold: each value sent ten times.  The repeats carry no new heave; the window
+    holds the 1 Hz updates (a staircase of held values made "heave stepped" restarts and kept
+    a 4.5 m sea STALE until 2026-12-24)."""
+    held = clean(np.floor(T))
+    pipe = pipeline(floquet_map, critical)
+    alarms, _ = feed(pipe, T, held)
+    assert_no_false_alarm(alarms)
+    assert [lv for _, lv, _ in transitions(alarms)] == [AlarmLevel.STALE, AlarmLevel.WARN]
+    assert_correct_verdict(alarms[-1])
+    w = pipe.estimator.window
+    assert w.rejected_by_reason["held"] > 0.8 * T.size and w.epoch == 0
+
 
 
 def test_a_sensor_sending_only_nonsense_is_stale_and_the_reason_says_what_it_sent():
@@ -472,3 +498,56 @@ def test_a_sensor_sending_only_nonsense_is_stale_and_the_reason_says_what_it_sen
     est = w.estimate(now_s=33.0)
     assert "sensor: 15 samples NaN/inf; 15 samples beyond +-50 m (units?)" in est.reason
     assert est.age_s == pytest.approx(33.0 - 29.9)
+
+
+# ---- the model's drive: sensor noise and dropouts are not heave (shipped configuration) ------
+def shipped_pipeline():
+    """The chain as ``./riser run`` builds it: the riser of config/monitor.yaml (extensible
+    tension model), its shipped maps, the simulator at the shipped settings."""
+    import dataclasses as dc
+    from riser_monitor.monitor.chain import load_equilibrium, load_floquet
+    params = dc.replace(RiserParams(), tension_model="extensible")
+    return MonitorPipeline(params, MonitorConfig(), floquet_map=load_floquet(params)[0],
+                           equilibrium_map=load_equilibrium(params)[0])
+
+
+def drive(pipe, t, h):
+    alarms, states = [], []
+    for ti, hi in zip(t, h):
+        for o in pipe.push_heave(float(ti), float(hi)):
+            if isinstance(o, AlarmOutput):
+                alarms.append(o)
+            elif isinstance(o, RiserStateSummary):
+                states.append(o)
+    return alarms, states
+
+
+def test_sensor_noise_on_a_calm_sea_does_not_drive_the_model_to_a_false_warning():
+    """0.5 m at 1.0 rad/s (OK) read with 0.3 m of white noise at 10 Hz.  Fed to the model as
+    heave, the noise excited the riser's high modes: a fatigue WARN ("damage rate 2.3/year")
+    from 190 s on (2026-12-24).  The drive is low-passed to the heave band now."""
+    t = np.arange(0.0, 400.0, 0.1)
+    h = 0.5 * np.sin(1.0 * t) + np.random.default_rng(11).normal(0.0, 0.3, t.size)
+    alarms, states = drive(shipped_pipeline(), t, h)
+    judged = [a for a in alarms if a.level != AlarmLevel.STALE]
+    assert judged and all(a.level == AlarmLevel.OK for a in judged), \
+        [(round(a.stamp_s), a.level.name, a.reason[:80]) for a in judged if a.level != AlarmLevel.OK][:3]
+
+
+@pytest.mark.parametrize("missing_s", [1.0, 2.0])
+def test_dropouts_every_ten_seconds_are_bridged_by_the_sine_not_by_straight_lines(missing_s):
+    """3 m at 1.6 rad/s (WARN) with ``missing_s`` of every 10 s missing.  Straight lines over
+    a quarter to half a period put corners into the drive: CRITICAL at 107 s / 143 s (421 /
+    1050 MPa) on the shipped riser until 2026-12-24.  In a harmonic sea the gaps are bridged
+    by the estimator's sine fit: WARN throughout, the stress of the clean run."""
+    t = np.arange(0.0, 400.0, 0.1)
+    keep = (t % 10.0) < 10.0 - missing_s - 1e-9
+    pipe = shipped_pipeline()
+    alarms, states = drive(pipe, t[keep], 3.0 * np.sin(1.6 * t[keep]))
+    _, clean_states = drive(shipped_pipeline(), t, 3.0 * np.sin(1.6 * t))
+    assert_no_false_alarm(alarms)
+    assert alarms[-1].level == AlarmLevel.WARN
+    peak = max(s.max_bending_stress_pa for s in states if s.stamp_s > 60.0)
+    clean_peak = max(s.max_bending_stress_pa for s in clean_states if s.stamp_s > 60.0)
+    assert peak < 1.25 * clean_peak, (peak / 1e6, clean_peak / 1e6)
+    assert pipe.simulator.bridged > 0

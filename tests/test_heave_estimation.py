@@ -110,7 +110,10 @@ def test_nan_inf_spikes_duplicates_and_out_of_order_are_counted_and_do_not_bias(
     est = w.estimate()
     assert w.rejected_by_reason == expected
     assert est.rejected_total == sum(expected.values())
-    assert est.rejected_count == sum(expected.values())
+    # NaN placeholders and duplicate stamps are an absence of heave, not wrong heave: they do
+    # not count against the window's quality
+    assert est.rejected_count == sum(v for k, v in expected.items()
+                                     if k not in ("nonfinite", "duplicate"))
     assert est.sample_count == t.size + 1
     assert est.amplitude_m == pytest.approx(a, rel=1e-6)
     assert est.frequency_rad_s == pytest.approx(om, rel=1e-6)
@@ -182,3 +185,16 @@ def test_config_rejects_nonsense_naming_the_field():
         HeaveEstimatorConfig(window_s=-1.0)
     with pytest.raises(ValueError, match="min_quality"):
         HeaveEstimatorConfig(min_quality=2.0)
+
+
+@pytest.mark.parametrize("rate_hz", [0.2, 0.33, 0.5])
+def test_a_sensor_too_slow_for_the_heave_band_is_not_valid_instead_of_aliased(rate_hz):
+    """3 m at 1.6 rad/s sampled at 0.2 Hz folds onto 0.34 rad/s: the estimate was valid with
+    quality up to 1.00 and judged (a static-buckling margin) until 2026-12-24."""
+    cfg = HeaveEstimatorConfig()
+    t = np.arange(0.0, cfg.window_s, 1.0 / rate_hz)
+    est = estimate_window(t, 3.0 * np.sin(1.6 * t), cfg)
+    assert not est.valid and "sample rate" in est.reason and "alias" in est.reason
+    ok = estimate_window(np.arange(0.0, cfg.window_s, 1.0), 3.0 * np.sin(1.6 * np.arange(
+        0.0, cfg.window_s, 1.0)), cfg)                   # 1 Hz: Nyquist pi > 3 rad/s
+    assert ok.valid and ok.frequency_rad_s == pytest.approx(1.6, rel=1e-3)

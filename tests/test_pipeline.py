@@ -104,10 +104,19 @@ def test_simulator_is_driven_by_the_measured_heave(floquet_map, critical):
     out = run(pipe, 1.0, 0.8, 60.0)
     states = [o for o in out if isinstance(o, RiserStateSummary)]
     assert len(states) >= 20
+    # the drive is the measured heave through the heave-band low-pass (monitor/drive_filter.py),
+    # computed here independently: scipy's lsim of the same Butterworth, linear input between
+    # the samples (5 Hz)
+    from scipy.signal import butter, lsim
+    t = np.arange(0.0, 60.0, 0.2)
+    _, want, _ = lsim(butter(4, MonitorConfig().drive_cutoff_rad_s, analog=True),
+                      np.sin(0.8 * t), t, interp=True)
     for s in states:
-        # model time runs with the data time, and the heave it saw is the measured sample
+        # model time runs with the data time, and the heave it saw is the measured sample,
+        # band-limited: the same amplitude (|H| = 1 - 1e-5 at 0.8 rad/s), 0.33 s later
         assert s.simulated_time_s == pytest.approx(s.stamp_s, abs=1e-9)
-        assert s.heave_m == pytest.approx(1.0 * math.sin(0.8 * s.stamp_s), abs=1e-9)
+        k = int(round(s.stamp_s / 0.2))
+        assert s.heave_m == pytest.approx(1.0 * want[k], abs=1e-9)
         assert s.depth_m.size == 101 and s.depth_m[0] == 0.0 and s.depth_m[-1] == PARAMS.length_m
         assert s.max_bending_stress_pa >= np.max(np.abs(s.bending_stress_pa)) - 1e-6
 
@@ -181,7 +190,14 @@ def test_a_long_dropout_holds_the_model_still_instead_of_inventing_heave(floquet
     gap = 90.0 - t[t < 30.0][-1]
     # the model's clock skipped the 60 s dropout; it saw every sample before and after it
     assert s.simulated_time_s == pytest.approx(s.stamp_s - gap, abs=1e-9)
-    assert s.heave_m == pytest.approx(src.heave_m(s.stamp_s), abs=1e-9)
+    # 30 s after the resumption (its 10 s ramp and the drive filter's transient are over) the
+    # drive is the measured sine through the heave-band filter, in steady state: |H| and arg H
+    # of the same Butterworth from scipy's freqs
+    from scipy.signal import butter, freqs
+    _, hw = freqs(*butter(4, MonitorConfig().drive_cutoff_rad_s, analog=True), worN=[1.0])
+    want = 0.5 * abs(hw[0]) * math.sin(1.0 * s.stamp_s + float(np.angle(hw[0])))
+    # within the straight-line interpolation of 5 Hz samples (a (Omega dt)^2 / 8 = 2.5e-3 m)
+    assert s.heave_m == pytest.approx(want, abs=2.5e-3)
 
 
 def test_build_up_scenario_raises_the_alarm_step_by_step(floquet_map, critical):

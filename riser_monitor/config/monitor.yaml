@@ -125,6 +125,7 @@
     subtract_mean: true
     max_bridge_s: 30.0                       # [s] longer gaps hold the model still
     resume_ramp_s: 10.0                      # [s] after a hold the drive ramps back to the heave
+    drive_cutoff_rad_s: 8.0                  # [rad/s] drive low-passed (4th-order Butterworth): noise is not heave
     lookahead: auto                          # map if the stability results carry one, else forward run
     lookahead_horizon_s: 600.0
     lookahead_period_s: 60.0

@@ -54,6 +54,7 @@ from ..physics.model.params import RiserParams
 from ..physics.model.regime import Regime
 from .alarm_logic import AlarmLogic, is_random_sea
 from .assessment import assess_stability
+from .drive_filter import DriveFilter
 from .config import HEAVE_POINTS, LOOKAHEADS, MonitorConfig  # noqa: F401  (re-exported)
 from .fatigue import FatigueStage, FatigueSummary
 from .heave import HeaveEstimatorConfig, HeaveWindow, harmonic_share
@@ -344,6 +345,14 @@ class StabilityStage:
             self.sea_response.close()
 
 
+#: dropouts of the drive longer than this (and than BRIDGE_SPACINGS sample spacings) are
+#: bridged by the harmonic fit in a harmonic sea (``SimulatorStage._bridge``)
+BRIDGE_MIN_GAP_S = 0.5
+BRIDGE_SPACINGS = 3.0
+#: spacing of the bridged drive samples [s]
+BRIDGE_SPACING_S = 0.1
+
+
 class SimulatorStage:
     """Screened samples (+ estimate, stability) -> RiserStateSummary: the nonlinear riser driven
     by the measured heave, with the look-ahead (map from the StabilityResult, or a forward run)."""
@@ -371,6 +380,10 @@ class SimulatorStage:
         self._epoch = 0                    # screening discontinuities seen
         self._held = False                 # the model is held; the next sample resumes it
         self._ramp = (math.nan, 0.0)       # (data time the drive resumed, drive heave then)
+        self._band = DriveFilter(config.drive_cutoff_rad_s)   # noise is not heave
+        self._fit: HeaveEstimate | None = None   # harmonic fit that bridges dropouts
+        self._last_drive = 0.0             # unfiltered drive of the newest buffered sample
+        self.bridged = 0                   # dropouts bridged by the harmonic fit
         self.waited_samples = 0            # samples not driven: no mean known yet
         self.holds = 0                     # holds (gaps > max_bridge_s, discontinuities)
         self._next_state_s = -math.inf
@@ -429,7 +442,8 @@ class SimulatorStage:
                 continue
             if not math.isfinite(self._t0):
                 self._t0 = t
-                self._tb, self._hb = [t], [h - self._mean_m]
+                self._last_drive = h - self._mean_m
+                self._tb, self._hb = [t], [self._band.reset(t, self._last_drive)]
                 continue
             if self._held or t - self._tb[-1] > self.config.max_bridge_s:
                 # a dropout (or a hold): do not invent heave for it.  Simulate up to the last
@@ -440,10 +454,39 @@ class SimulatorStage:
                 self._t0 += t - self.sim_data_time_s
                 self._held = False
                 self._ramp = (t, d0)
-                self._tb, self._hb = [t], [d0]
+                self._last_drive = d0
+                self._tb, self._hb = [t], [self._band.reset(t, d0)]
                 continue
+            d = self._drive(t, h)
+            for tf, df in self._bridge(self._tb[-1], self._last_drive, t, d):
+                self._tb.append(tf)
+                self._hb.append(self._band.push(tf, df))
             self._tb.append(t)
-            self._hb.append(self._drive(t, h))
+            self._hb.append(self._band.push(t, d))
+            self._last_drive = d
+
+    def _bridge(self, t_a: float, d_a: float, t_b: float, d_b: float) -> list:
+        """Drive samples inside a dropout (t_a, t_b) of a harmonic sea: the estimator's sine fit,
+        corrected linearly to meet the measured drive at both ends; [] for a normal spacing,
+        or when the sea is not harmonic (then the model's straight line bridges it).
+
+        A straight line over 1-2 s of a 4 s heave period puts corners into the drive, whose
+        harmonics (2 Omega, 3 Omega) excite what the sea does not: 1 s dropouts every 10 s on
+        3 m at 1.6 rad/s drove the shipped riser to 421 MPa (CRITICAL), 2 s to 1050 MPa
+        (2026-12-24).  Bridged points every ``BRIDGE_SPACING_S``."""
+        fit = self._fit
+        gap = t_b - t_a
+        if fit is None or not (math.isfinite(fit.sample_rate_hz) and fit.sample_rate_hz > 0):
+            return []
+        if gap <= max(BRIDGE_MIN_GAP_S, BRIDGE_SPACINGS / fit.sample_rate_hz):
+            return []
+        n = int(math.ceil(gap / BRIDGE_SPACING_S)) - 1
+        tf = t_a + gap * np.arange(1, n + 1) / (n + 1)
+        sine = fit.heave_at(np.array([t_a, t_b])) - self._mean_m
+        x = (tf - t_a) / gap
+        df = (fit.heave_at(tf) - self._mean_m) + (d_a - sine[0]) * (1.0 - x) + (d_b - sine[1]) * x
+        self.bridged += 1
+        return list(zip(tf.tolist(), df.tolist()))
 
     def observe(self, est: HeaveEstimate, stability: StabilityResult | None) -> None:
         """A new estimate (its mean is subtracted from later samples) and the stability result
@@ -452,6 +495,11 @@ class SimulatorStage:
                 and est.epoch == self._epoch:
             self._mean_m = est.mean_m
             self._mean_known = True
+        if est.epoch != self._epoch:
+            self._fit = None
+        elif est.valid:
+            # the sine bridges dropouts only where it is the sea (min_harmonic_fraction)
+            self._fit = est if est.harmonic_fraction >= self.config.min_harmonic_fraction else None
         if stability is None:
             return
         if self.lookahead_mode == "auto":

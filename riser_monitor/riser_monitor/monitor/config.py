@@ -99,6 +99,11 @@ class MonitorConfig:
                                    node="simulator",
                                    description="after a hold the drive ramps (raised cosine) to "
                                    "the measured heave over this long")
+    drive_cutoff_rad_s: float = setting(8.0, unit="rad/s", minimum=0.0, exclusive_minimum=True,
+                                        node="simulator",
+                                        description="the model's drive is low-passed here "
+                                        "(Butterworth, 4th order; monitor/drive_filter.py): "
+                                        "sensor noise is not heave")
     lookahead: str = setting("auto", unit="", choices=LOOKAHEADS, node="simulator",
                              description="look-ahead: equilibrium map (from the stability "
                              "result), forward run, auto (map when present, else forward), none")

@@ -270,6 +270,12 @@ def estimate_window(t: np.ndarray, h: np.ndarray, cfg: HeaveEstimatorConfig,
         reasons.append(f"coverage {coverage:.2f} < {cfg.min_coverage:.2f}")
     if periods < cfg.min_periods:
         reasons.append(f"{periods:.1f} periods in window < {cfg.min_periods:.1f}")
+    if nyquist < cfg.max_frequency_rad_s:
+        # heave above the Nyquist frequency folds onto a false lower one (1.6 rad/s sampled
+        # at 0.2 Hz reads 0.34 rad/s, judged confidently as a static-buckling margin)
+        reasons.append(f"sample rate {rate:.2f} Hz too low: its Nyquist frequency "
+                       f"{nyquist:.2f} rad/s is below the heave band's {cfg.max_frequency_rad_s:.2f}"
+                       f" rad/s (max_frequency_rad_s), heave above it would alias")
     if quality < cfg.min_quality:
         reasons.append(f"quality {quality:.2f} < {cfg.min_quality:.2f}")
     return HeaveEstimate(

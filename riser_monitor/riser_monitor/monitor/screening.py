@@ -16,13 +16,16 @@ screens one raw sample ``(t_s, h_m)``, in this order, every rejection counted by
    from it (``clock_jump_samples`` consistent samples) the jump is real (a clock jump or the end
    of an outage) and they are accepted; if the stream goes on at the old clock instead, the far
    stamp was an outlier                                             -> ``stamp_outlier``
-5a. the heave value repeated EXACTLY (bit for bit) for more than ``stuck_after_s`` (10 s) and
-   ``STUCK_MIN_SAMPLES`` samples: a frozen sensor (its driver resends the last value)
-                                                                      -> ``stuck``
+5a. the heave value of the previous in-order sample repeated EXACTLY (bit for bit): it carries
+   no new information (a sensor that updates at 1-2 Hz and publishes at 10 Hz resends its
+   value; a staircase of held values made "heave stepped" restarts, STALE on a 4.5 m sea until
+   2026-12-24)                                                       -> ``held``
+   and, once the run lasts more than ``stuck_after_s`` (10 s) and ``STUCK_MIN_SAMPLES``
+   samples, a frozen sensor                                          -> ``stuck``
    (real heave never repeats a float for seconds: a 1 cm-quantized 0.5 m sine at 0.1 rad/s
    holds one value ~4 s at its crests; a dead calm below the resolution is "flat" anyway).
-   The run's first ``stuck_after_s`` are accepted (as normal heave, before it can be told
-   apart); after that the stream counts as an outage, whose reason names the frozen value.
+   The run's first value is accepted; without new values the stream is an outage whose
+   reason names the frozen value.
 6. physically bounded motion, against the last accepted samples ``(t0, h0), (t1, h1)``
    (platform heave cannot jump metres in 0.1 s):
 
@@ -67,7 +70,13 @@ from typing import Any
 import numpy as np
 
 REJECT_REASONS = ("nonfinite", "bad_stamp", "out_of_range", "duplicate", "out_of_order",
-                  "stamp_outlier", "rate", "acceleration", "spike", "stuck")
+                  "stamp_outlier", "rate", "acceleration", "spike", "held", "stuck")
+
+#: rejections that are an ABSENCE of heave, not wrong heave: a NaN placeholder, a second
+#: sample under one stamp (bursts), a value resent unchanged (a sensor updating at 1-2 Hz and
+#: publishing at 10 Hz).  They do not lower the estimate's quality (a 1 Hz sensor whose nine
+#: in-between samples were NaN had quality 0.10 and was STALE for ever until 2026-12-24).
+ABSENCE_REASONS = ("nonfinite", "duplicate", "held")
 
 #: samples of one repeated value, at least, before a run counts as a frozen sensor
 STUCK_MIN_SAMPLES = 10
@@ -120,6 +129,8 @@ class SampleScreen:
         self.rejected_by_reason[reason] += 1
         self.rejected_since_accept[reason] += 1
         self.last_rejected_stamp_s = t_s
+        if reason in ABSENCE_REASONS:
+            return          # no heave, but no wrong heave either: the quality is not lowered
         # counted at the newest stamp of the stream, so the record stays in time order
         self._rejected.append(self._newest_t if math.isfinite(self._newest_t) else -math.inf)
 
@@ -320,20 +331,24 @@ class SampleScreen:
             out.extend(self._push_in_order(t, h))
         return out
 
-    def _stuck(self, t_s: float, h_m: float) -> bool:
-        """The run of exactly repeated values (5a) is longer than a real sea makes it."""
+    def _repeat(self, t_s: float, h_m: float) -> str:
+        """'' for a new value; 'held' for the previous value again (5a), 'stuck' once that
+        run is longer than a real sea makes it."""
         value, since, count = self._same
-        if h_m == value:
-            self._same = (value, since, count + 1)
-            return count + 1 >= STUCK_MIN_SAMPLES and t_s - since > self.config.stuck_after_s
-        self._same = (h_m, t_s, 1)
-        return False
+        if h_m != value:
+            self._same = (h_m, t_s, 1)
+            return ""
+        self._same = (value, since, count + 1)
+        if count + 1 >= STUCK_MIN_SAMPLES and t_s - since > self.config.stuck_after_s:
+            return "stuck"
+        return "held"
 
     def _push_in_order(self, t_s: float, h_m: float) -> list:
         cfg = self.config
-        if self._stuck(t_s, h_m):
+        repeat = self._repeat(t_s, h_m)
+        if repeat:
             self._newest_t = t_s
-            self._reject("stuck", t_s)
+            self._reject(repeat, t_s)
             return []
         if self._t and t_s - self._t[-1] > cfg.restart_gap_s:
             # a long outage: a fit across the hole is not trustworthy, start afresh
@@ -394,10 +409,12 @@ class SampleScreen:
         a frozen sensor, NaN/inf, impossible heave, physically impossible motion."""
         bad = self.rejected_since_accept
         notes = []
+        value, since, _ = self._same
         if bad["stuck"]:
-            value, since, _ = self._same
             notes.append(f"heave stuck at {value:.3f} m since {since:.1f} s ({bad['stuck']} "
                          "samples rejected: sensor frozen?)")
+        elif bad["held"]:
+            notes.append(f"{bad['held']} samples repeat {value:.3f} m (held, no new value)")
         if bad["nonfinite"]:
             notes.append(f"{bad['nonfinite']} samples NaN/inf")
         if bad["out_of_range"]:
