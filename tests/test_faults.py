@@ -22,7 +22,7 @@ import pytest
 from riser_monitor.monitor.alarm_logic import AlarmOutput, AlarmPolicy
 from riser_monitor.monitor.assessment import RiserStateSummary
 from riser_monitor.monitor.chain import MonitorConfig, MonitorPipeline
-from riser_monitor.monitor.heave import HeaveEstimate, HeaveEstimatorConfig, HeaveWindow
+from riser_monitor.monitor.heave import HeaveEstimate, HeaveEstimatorConfig, HeaveWindow, estimate_window
 from riser_monitor.physics.model.params import RiserParams
 from riser_monitor.physics.model.regime import AlarmLevel, Regime
 
@@ -425,9 +425,9 @@ def test_the_simulator_follows_one_suites_screened_samples_when_a_second_monitor
 # ---- a frozen sensor (its driver resends the last value) ------------------------------------
 def test_a_frozen_sensor_is_stale_with_its_reason_never_an_alarm_then_warns_again(floquet_map,
                                                                                  critical):
-    """The sensor repeats its last value from 120 s to 180 s, then recovers.  A repeated value
-    is no new heave ("held"): an outage, which after ``stuck_after_s`` is named a frozen sensor
-    with its value.  Before the screen knew a frozen sensor, the window judged the half-flat record: a
+    """The sensor repeats its last value from 120 s to 180 s, then recovers.  Its first
+    ``stuck_after_s`` are heave still; then it is an outage whose reason names the frozen
+    value.  Before the screen knew a frozen sensor, the window judged the half-flat record: a
     fading amplitude, then, its sine fit explaining too little, a "narrow-band sea" of the
     sine's H_s (8.3 m), which made ALARM "local dynamic buckling possible" at 164 s here (and
     at ~400 s in the shipped configuration)."""
@@ -442,13 +442,9 @@ def test_a_frozen_sensor_is_stale_with_its_reason_never_an_alarm_then_warns_agai
                                        AlarmLevel.WARN]
     cfg = HeaveEstimatorConfig()
     t_stale, _, why = tr[2]
-    # a repeated value is no new heave: STALE as for an outage, then named a frozen sensor
-    assert t_stale - 120.0 <= STALE_AFTER_S + PERIOD_S + 0.1
-    assert f"repeat {clean(T[frozen][0]):.3f} m (held" in why
-    later = [a for a in alarms if 120.0 + cfg.stuck_after_s + 1.0 < a.stamp_s < 180.0]
-    assert later and all("heave stuck at" in a.reason and "sensor frozen" in a.reason
-                         for a in later)
-    assert f"{clean(T[frozen][0]):.3f} m" in later[-1].reason
+    assert t_stale - 120.0 <= cfg.stuck_after_s + STALE_AFTER_S + PERIOD_S
+    assert "heave stuck at" in why and "sensor frozen" in why
+    assert f"{clean(T[frozen][0]):.3f} m" in why
     # 60 s frozen > restart_gap_s: the window restarts when it recovers
     assert tr[3][0] - 180.0 <= RESTART_RECOVERY_S
     assert_correct_verdict(alarms[-1])
@@ -456,35 +452,21 @@ def test_a_frozen_sensor_is_stale_with_its_reason_never_an_alarm_then_warns_agai
 
 
 @pytest.mark.parametrize("a, omega, step_m", [(0.5, 0.1, 0.01), (3.0, 1.6, 0.001),
-                                              (0.02, 0.5, 0.01)])
+                                              (0.02, 0.5, 0.01), (0.05, 0.1, 0.01),
+                                              (0.15, 0.1, 0.01)])
 def test_a_quantized_sensor_on_a_real_sea_is_never_taken_for_a_frozen_one(a, omega, step_m):
     """A sensor that reports in steps of 1 cm or 1 mm repeats values near the crests (a 0.5 m
-    swell at 0.1 rad/s: ~4 s at 1 cm), never for ``stuck_after_s`` (10 s); the repeats are
-    dropped as held (no new value), and the estimate is the sine's."""
+    swell at 0.1 rad/s: ~4 s at 1 cm), never for ``stuck_after_s`` (20 s), and the estimate
+    is the sine's, also for a 2 cm sea in 1 cm steps."""
     w = HeaveWindow(HeaveEstimatorConfig())
     t = np.arange(0.0, 600.0, 0.1)
     for ti, hi in zip(t, step_m * np.round(a * np.sin(omega * t) / step_m)):
         w.push(ti, hi)
     assert w.rejected_by_reason["stuck"] == 0
     est = w.estimate()
-    if a >= 10 * step_m:          # (a 2 cm sea in 1 cm steps holds each value for seconds)
-        assert est.valid and est.amplitude_m == pytest.approx(a, rel=0.05)
-        assert est.frequency_rad_s == pytest.approx(omega, rel=0.02)
-
-
-def test_a_sensor_that_updates_at_1_hz_and_resends_at_10_hz_is_judged_on_its_updates(
-        floquet_map, critical):
-    """Sample-and-hold: each value sent ten times.  The repeats carry no new heave; the window
-    holds the 1 Hz updates (a staircase of held values made "heave stepped" restarts and kept
-    a 4.5 m sea STALE until 2026-12-24)."""
-    held = clean(np.floor(T))
-    pipe = pipeline(floquet_map, critical)
-    alarms, _ = feed(pipe, T, held)
-    assert_no_false_alarm(alarms)
-    assert [lv for _, lv, _ in transitions(alarms)] == [AlarmLevel.STALE, AlarmLevel.WARN]
-    assert_correct_verdict(alarms[-1])
-    w = pipe.estimator.window
-    assert w.rejected_by_reason["held"] > 0.8 * T.size and w.epoch == 0
+    assert est.valid, est.reason
+    assert est.amplitude_m == pytest.approx(a, rel=0.05, abs=step_m / 2)
+    assert est.frequency_rad_s == pytest.approx(omega, rel=0.02)
 
 
 
@@ -552,3 +534,46 @@ def test_dropouts_every_ten_seconds_are_bridged_by_the_sine_not_by_straight_line
     clean_peak = max(s.max_bending_stress_pa for s in clean_states if s.stamp_s > 60.0)
     assert peak < 1.25 * clean_peak, (peak / 1e6, clean_peak / 1e6)
     assert pipe.simulator.bridged > 0
+
+
+@pytest.mark.parametrize("a, omega", [(0.15, 0.12), (0.05, 0.2)])
+def test_a_quantized_sensor_on_a_small_slow_sea_is_never_stale_once_judged(a, omega):
+    """1 cm steps on a small, slow swell hold each value for seconds at the crests: still heave
+    (dropping repeats as "no new value", tried on 2026-12-24, made these STALE: "sample rate
+    0.4 Hz too low", "no heave for 5.1 s")."""
+    from riser_monitor.monitor.chain import load_floquet
+    params = RiserParams()
+    pipe = MonitorPipeline(params, MonitorConfig(simulate=False),
+                           floquet_map=load_floquet(params)[0])
+    t = np.arange(0.0, 500.0, 0.1)
+    alarms, _ = drive(pipe, t, 0.01 * np.round(a * np.sin(omega * t) / 0.01))
+    judged = [k for k, x in enumerate(alarms) if x.level != AlarmLevel.STALE]
+    assert judged, alarms[-1].reason
+    assert all(x.level == AlarmLevel.OK for x in alarms[judged[0]:]), \
+        [(round(x.stamp_s), x.level.name, x.reason[:80]) for x in alarms[judged[0]:]
+         if x.level != AlarmLevel.OK][:3]
+
+
+def test_the_sine_fit_bridges_no_dropout_it_does_not_meet():
+    """3 m with 2 s of every 10 s missing; at 200 s the sea turns (phase-continuously) from 1.6
+    to 1.4 rad/s, and the 200 s window's fit lags it by ~100 s.  A bridge through the old fit
+    had to absorb metres of mismatch at its ends and drove the model to 1080 MPa (review of
+    2026-12-24); the fit bridges only where it meets both ends, else a straight line."""
+    t = np.arange(0.0, 450.0, 0.1)
+    t = t[(t % 10.0) < 8.0 - 1e-9]
+    phase = np.where(t < 200.0, 1.6 * t, 1.6 * 200.0 + 1.4 * (t - 200.0))
+    pipe = shipped_pipeline()
+    _, states = drive(pipe, t, 3.0 * np.sin(phase))
+    peak = max(s.max_bending_stress_pa for s in states if s.stamp_s > 200.0)
+    assert peak < 100e6, peak / 1e6           # the clean run: 23 MPa
+    assert pipe.simulator.bridged > 0         # before the change the fit bridged
+
+
+def test_a_record_that_is_a_straight_line_is_flat_not_a_sine():
+    """Pure drift, no heave: after detrending only rounding is left (~1e-16 m), which the fit
+    turned into a 'valid' sine at a random frequency (review of 2026-12-24)."""
+    cfg = HeaveEstimatorConfig()
+    t = np.arange(0.0, cfg.window_s, 0.1)
+    for slope, offset in ((0.01, 0.5), (-0.003, 0.0), (0.05, -2.0)):
+        est = estimate_window(t, offset + slope * t, cfg)
+        assert not est.valid and "flat record" in est.reason

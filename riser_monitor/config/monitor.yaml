@@ -49,7 +49,7 @@
     estimator.max_stamp_jump_s: 5.0          # [s] stamps further ahead are held until confirmed
     estimator.clock_jump_samples: 5          # [-] consistent samples confirm a clock jump
     estimator.restart_gap_s: 20.0            # [s] a longer outage restarts the window
-    estimator.stuck_after_s: 10.0            # [s] one value repeated longer: a frozen sensor
+    estimator.stuck_after_s: 20.0            # [s] one value repeated longer: a frozen sensor
     estimator.max_input_rate_hz: 25.0        # [Hz] faster heave is thinned before screening
     estimator.gap_min_s: 1.5                 # [s]
     estimator.min_coverage: 0.3              # [-]

@@ -351,6 +351,9 @@ BRIDGE_MIN_GAP_S = 0.5
 BRIDGE_SPACINGS = 3.0
 #: spacing of the bridged drive samples [s]
 BRIDGE_SPACING_S = 0.1
+#: the fit bridges only where it meets the samples at both ends within this share of its
+#: amplitude (and the gap is shorter than its period)
+BRIDGE_MATCH = 0.15
 
 
 class SimulatorStage:
@@ -480,9 +483,17 @@ class SimulatorStage:
             return []
         if gap <= max(BRIDGE_MIN_GAP_S, BRIDGE_SPACINGS / fit.sample_rate_hz):
             return []
+        if gap > 2.0 * math.pi / fit.frequency_rad_s:
+            return []                      # longer than a period: the fit's phase is a guess
+        sine = fit.heave_at(np.array([t_a, t_b])) - self._mean_m
+        tol = BRIDGE_MATCH * fit.amplitude_m
+        if not (abs(d_a - sine[0]) <= tol and abs(d_b - sine[1]) <= tol):
+            # the fit does not meet the samples (the sea changed since it was made, noise):
+            # it is not this heave; a straight line is the lesser invention (review 2026-12-24:
+            # a frequency change under 2 s dropouts made CRITICAL at 1080 MPa through the fit)
+            return []
         n = int(math.ceil(gap / BRIDGE_SPACING_S)) - 1
         tf = t_a + gap * np.arange(1, n + 1) / (n + 1)
-        sine = fit.heave_at(np.array([t_a, t_b])) - self._mean_m
         x = (tf - t_a) / gap
         df = (fit.heave_at(tf) - self._mean_m) + (d_a - sine[0]) * (1.0 - x) + (d_b - sine[1]) * x
         self.bridged += 1

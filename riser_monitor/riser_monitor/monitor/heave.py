@@ -42,6 +42,10 @@ from .screening import REJECT_REASONS, SampleScreen  # noqa: F401  (re-exported)
 #: 0.031 rad/s, well inside the refinement bracket.
 DEFAULT_WINDOW_S = 200.0
 
+#: a record whose scatter about its trend line is below this is flat [m] (no sensor resolves a
+#: micrometre; a detrended straight line leaves ~1e-16 of rounding, which "fitted" a sine)
+FLAT_STD_M = 1e-6
+
 
 @dataclass(frozen=True, kw_only=True)
 class HeaveEstimatorConfig:
@@ -88,7 +92,7 @@ class HeaveEstimatorConfig:
                                       description="consistent samples that confirm a clock jump")
     restart_gap_s: float = setting(20.0, unit="s", minimum=0.0, exclusive_minimum=True,
                                    description="an outage longer than this restarts the window")
-    stuck_after_s: float = setting(10.0, unit="s", minimum=0.0, exclusive_minimum=True,
+    stuck_after_s: float = setting(20.0, unit="s", minimum=0.0, exclusive_minimum=True,
                                    description="heave repeating one value exactly for longer "
                                    "is a frozen sensor: rejected (stuck) until it changes")
     max_input_rate_hz: float = setting(25.0, unit="Hz", minimum=0.0, exclusive_minimum=True,
@@ -230,7 +234,8 @@ def estimate_window(t: np.ndarray, h: np.ndarray, cfg: HeaveEstimatorConfig,
     omegas = 2.0 * math.pi * np.fft.rfftfreq(nfft, du)
     d_om = float(omegas[1])
     band = (omegas >= max(cfg.min_frequency_rad_s, d_om)) & (omegas <= om_hi)
-    if band.sum() < 3 or std_w <= 0.0:
+    # a record that is its trend line (a pure drift) leaves only rounding: flat
+    if band.sum() < 3 or std_w <= FLAT_STD_M:
         return invalid_estimate(stamp, cfg.window_s, rejected_total,
                                 "flat record or sample rate too low for the frequency band",
                                 sample_count=n, rejected_count=rejected_count)

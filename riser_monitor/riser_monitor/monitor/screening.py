@@ -16,16 +16,15 @@ screens one raw sample ``(t_s, h_m)``, in this order, every rejection counted by
    from it (``clock_jump_samples`` consistent samples) the jump is real (a clock jump or the end
    of an outage) and they are accepted; if the stream goes on at the old clock instead, the far
    stamp was an outlier                                             -> ``stamp_outlier``
-5a. the heave value of the previous in-order sample repeated EXACTLY (bit for bit): it carries
-   no new information (a sensor that updates at 1-2 Hz and publishes at 10 Hz resends its
-   value; a staircase of held values made "heave stepped" restarts, STALE on a 4.5 m sea until
-   2026-12-24)                                                       -> ``held``
-   and, once the run lasts more than ``stuck_after_s`` (10 s) and ``STUCK_MIN_SAMPLES``
-   samples, a frozen sensor                                          -> ``stuck``
-   (real heave never repeats a float for seconds: a 1 cm-quantized 0.5 m sine at 0.1 rad/s
-   holds one value ~4 s at its crests; a dead calm below the resolution is "flat" anyway).
-   The run's first value is accepted; without new values the stream is an outage whose
-   reason names the frozen value.
+5a. the heave value repeated EXACTLY (bit for bit) for more than ``stuck_after_s`` (20 s) and
+   ``STUCK_MIN_SAMPLES`` samples: a frozen sensor (its driver resends the last value)
+                                                                      -> ``stuck``
+   A quantized sensor repeats values where the heave turns: a 1 cm step holds for
+   2 sqrt(step / (a Omega^2)) at a crest, ~4 s for a 0.5 m swell at 0.1 rad/s, 20 s only for
+   a Omega^2 < 1e-4 m/s^2 (2 cm at 0.07 rad/s).  The run's first ``stuck_after_s`` are
+   accepted as heave (they cannot be told apart yet); after that the stream is an outage whose
+   reason names the frozen value.  (Dropping every repeat as no new value was tried: it made
+   quantized small or slow seas look like a slow sensor and STALE, review of 2026-12-24.)
 6. physically bounded motion, against the last accepted samples ``(t0, h0), (t1, h1)``
    (platform heave cannot jump metres in 0.1 s):
 
@@ -70,13 +69,13 @@ from typing import Any
 import numpy as np
 
 REJECT_REASONS = ("nonfinite", "bad_stamp", "out_of_range", "duplicate", "out_of_order",
-                  "stamp_outlier", "rate", "acceleration", "spike", "held", "stuck")
+                  "stamp_outlier", "rate", "acceleration", "spike", "stuck")
 
 #: rejections that are an ABSENCE of heave, not wrong heave: a NaN placeholder, a second
-#: sample under one stamp (bursts), a value resent unchanged (a sensor updating at 1-2 Hz and
-#: publishing at 10 Hz).  They do not lower the estimate's quality (a 1 Hz sensor whose nine
-#: in-between samples were NaN had quality 0.10 and was STALE for ever until 2026-12-24).
-ABSENCE_REASONS = ("nonfinite", "duplicate", "held")
+#: sample under one stamp (bursts).  They do not lower the estimate's quality (a 1 Hz sensor
+#: whose nine in-between samples were NaN had quality 0.10 and was STALE for ever until
+#: 2026-12-24).
+ABSENCE_REASONS = ("nonfinite", "duplicate")
 
 #: samples of one repeated value, at least, before a run counts as a frozen sensor
 STUCK_MIN_SAMPLES = 10
@@ -332,8 +331,8 @@ class SampleScreen:
         return out
 
     def _repeat(self, t_s: float, h_m: float) -> str:
-        """'' for a new value; 'held' for the previous value again (5a), 'stuck' once that
-        run is longer than a real sea makes it."""
+        """'stuck' once the run of one repeated value (5a) is longer than a real sea makes it,
+        else ''."""
         value, since, count = self._same
         if h_m != value:
             self._same = (h_m, t_s, 1)
@@ -341,7 +340,7 @@ class SampleScreen:
         self._same = (value, since, count + 1)
         if count + 1 >= STUCK_MIN_SAMPLES and t_s - since > self.config.stuck_after_s:
             return "stuck"
-        return "held"
+        return ""
 
     def _push_in_order(self, t_s: float, h_m: float) -> list:
         cfg = self.config
@@ -413,8 +412,6 @@ class SampleScreen:
         if bad["stuck"]:
             notes.append(f"heave stuck at {value:.3f} m since {since:.1f} s ({bad['stuck']} "
                          "samples rejected: sensor frozen?)")
-        elif bad["held"]:
-            notes.append(f"{bad['held']} samples repeat {value:.3f} m (held, no new value)")
         if bad["nonfinite"]:
             notes.append(f"{bad['nonfinite']} samples NaN/inf")
         if bad["out_of_range"]:
