@@ -577,3 +577,16 @@ def test_a_record_that_is_a_straight_line_is_flat_not_a_sine():
     for slope, offset in ((0.01, 0.5), (-0.003, 0.0), (0.05, -2.0)):
         est = estimate_window(t, offset + slope * t, cfg)
         assert not est.valid and "flat record" in est.reason
+
+
+def test_nan_placeholders_between_good_samples_do_not_make_a_good_sensor_stale(floquet_map,
+                                                                              critical):
+    """A 1 Hz sensor inside a 10 Hz stream whose driver fills the nine samples between with NaN:
+    judged as the clean 1 Hz stream (quality 0.10 and STALE for ever until 2026-12-24: the NaN
+    counted as wrong heave)."""
+    h = clean(T)
+    h[np.arange(T.size) % 10 != 0] = np.nan
+    alarms, _ = feed(pipeline(floquet_map, critical), T, h)
+    assert_no_false_alarm(alarms)
+    assert [lv for _, lv, _ in transitions(alarms)] == [AlarmLevel.STALE, AlarmLevel.WARN]
+    assert_correct_verdict(alarms[-1])
