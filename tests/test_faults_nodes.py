@@ -68,19 +68,26 @@ def test_graph_checks_name_the_wrong_type_two_sensors_and_a_second_suite():
     assert note.startswith("ANOTHER MONITOR")
 
 
+#: a Float64 heave sensor, for 30 s: another process (one process cannot hold two types on
+#: one topic)
+FLOAT_SENSOR = ("import math, time, rclpy; from std_msgs.msg import Float64; rclpy.init(); "
+                "n = rclpy.create_node('float_sensor'); p = n.create_publisher(Float64, "
+                "'platform/heave', 10)\nfor k in range(600):\n    p.publish(Float64(data="
+                "math.sin(0.1 * k))); time.sleep(0.05)")
+
+
+def start_float_sensor() -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-c", FLOAT_SENSOR], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)
+
+
 def test_heave_of_the_wrong_type_is_named_in_the_alarm_and_on_diagnostics(ros, maps):
     from diagnostic_msgs.msg import DiagnosticArray
     build(ros, maps[0])
     alarms = alarms_of(ros)
     diags = ros.collect(ros.create_node("diag_probe"), DiagnosticArray, "/diagnostics")
-    # a Float64 sensor where PointStamped is expected: another process (one process cannot
-    # hold two types on one topic)
-    code = ("import math, time, rclpy; from std_msgs.msg import Float64; rclpy.init(); "
-            "n = rclpy.create_node('float_sensor'); p = n.create_publisher(Float64, "
-            "'platform/heave', 10)\nfor k in range(300):\n    p.publish(Float64(data="
-            "math.sin(0.1 * k))); time.sleep(0.05)")
-    sensor = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.DEVNULL,
-                              stderr=subprocess.PIPE, text=True)
+    # a Float64 sensor where PointStamped is expected
+    sensor = start_float_sensor()
     try:
         assert ros.spin_until(lambda: alarms and "offered as std_msgs/msg/Float64 by "
                               "/float_sensor" in alarms[-1].reason, timeout_s=12.0), \
@@ -95,12 +102,6 @@ def test_heave_of_the_wrong_type_is_named_in_the_alarm_and_on_diagnostics(ros, m
     assert statuses(diags, "alarm")[-1].level == b"\x03"
 
 
-FLOAT_SENSOR = ("import math, time, rclpy; from std_msgs.msg import Float64; rclpy.init(); "
-                "n = rclpy.create_node('float_sensor'); p = n.create_publisher(Float64, "
-                "'platform/heave', 10)\nfor k in range(600):\n    p.publish(Float64(data="
-                "math.sin(0.1 * k))); time.sleep(0.05)")
-
-
 def test_a_publisher_of_another_type_beside_the_sensor_does_not_blind_the_monitor(ros, maps):
     """A Float64 publisher on platform/heave while the PointStamped sensor keeps publishing:
     the suite judges the sensor's heave as it would without it (it made the alarm STALE
@@ -112,8 +113,7 @@ def test_a_publisher_of_another_type_beside_the_sensor_does_not_blind_the_monito
     diags = ros.collect(ros.create_node("diag_probe"), DiagnosticArray, "/diagnostics")
     feed = HeaveFeeder(ros, input_node=nodes["heave_estimator"])
     feed.wait_matched(chain=True)
-    rogue = subprocess.Popen([sys.executable, "-c", FLOAT_SENSOR], stdout=subprocess.DEVNULL,
-                             stderr=subprocess.PIPE, text=True)
+    rogue = start_float_sensor()
     try:
         assert ros.spin_until(lambda: alarms and "also offered as std_msgs/msg/Float64 by "
                               "/float_sensor" in alarms[-1].reason, timeout_s=12.0), \

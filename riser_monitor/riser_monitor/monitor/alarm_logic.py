@@ -382,7 +382,6 @@ def judge_random_sea(policy: AlarmPolicy, yield_stress_pa: float, sea_state: Sea
     if math.isfinite(util) and util > policy.alarm_utilization:
         return v(AlarmLevel.ALARM, f"simulated bending stress {util:.2f} of yield")
     if minor:
-        r = stability.sea_response
         return v(AlarmLevel.WARN, f"local-buckling criterion met in {r.p_buckling:.2f} of the "
                  f"realizations, with troughs above a_cr and a small response (99 % max stress "
                  f"{r.stress_q99_pa / 1e6:.3g} MPa < {policy.warn_utilization:g} of sigma_y): an "

@@ -385,7 +385,6 @@ class SimulatorStage:
         self._ramp = (math.nan, 0.0)       # (data time the drive resumed, drive heave then)
         self._band = DriveFilter(config.drive_cutoff_rad_s)   # noise is not heave
         self._fit: HeaveEstimate | None = None   # harmonic fit that bridges dropouts
-        self._last_drive = 0.0             # unfiltered drive of the newest buffered sample
         self.bridged = 0                   # dropouts bridged by the harmonic fit
         self.waited_samples = 0            # samples not driven: no mean known yet
         self.holds = 0                     # holds (gaps > max_bridge_s, discontinuities)
@@ -445,8 +444,7 @@ class SimulatorStage:
                 continue
             if not math.isfinite(self._t0):
                 self._t0 = t
-                self._last_drive = h - self._mean_m
-                self._tb, self._hb = [t], [self._band.reset(t, self._last_drive)]
+                self._tb, self._hb = [t], [self._band.reset(t, h - self._mean_m)]
                 continue
             if self._held or t - self._tb[-1] > self.config.max_bridge_s:
                 # a dropout (or a hold): do not invent heave for it.  Simulate up to the last
@@ -457,16 +455,15 @@ class SimulatorStage:
                 self._t0 += t - self.sim_data_time_s
                 self._held = False
                 self._ramp = (t, d0)
-                self._last_drive = d0
                 self._tb, self._hb = [t], [self._band.reset(t, d0)]
                 continue
             d = self._drive(t, h)
-            for tf, df in self._bridge(self._tb[-1], self._last_drive, t, d):
+            # the filter's input so far is the unfiltered drive of the newest buffered sample
+            for tf, df in self._bridge(self._tb[-1], self._band.u, t, d):
                 self._tb.append(tf)
                 self._hb.append(self._band.push(tf, df))
             self._tb.append(t)
             self._hb.append(self._band.push(t, d))
-            self._last_drive = d
 
     def _bridge(self, t_a: float, d_a: float, t_b: float, d_b: float) -> list:
         """Drive samples inside a dropout (t_a, t_b) of a harmonic sea: the estimator's sine fit,

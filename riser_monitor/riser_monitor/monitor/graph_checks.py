@@ -25,19 +25,21 @@ HEAVE_TYPES = {"pointstamped": "geometry_msgs/msg/PointStamped",
                "float64": "std_msgs/msg/Float64"}
 
 
-def _wrong_type(pubs, expected_type):
+def _split(publishers, expected_type):
+    """(node names of the expected-type endpoints, sorted; the other (node, type) pairs; their
+    types and their nodes in words)."""
+    pubs = list(publishers)
+    right = sorted(n for n, ty in pubs if ty == expected_type)      # endpoints, not names
     wrong = sorted({(n, ty) for n, ty in pubs if ty != expected_type})
-    types = ", ".join(sorted({ty for _, ty in wrong}))
-    return wrong, types, ", ".join(n for n, _ in wrong)
+    return (right, wrong, ", ".join(sorted({ty for _, ty in wrong})),
+            ", ".join(n for n, _ in wrong))
 
 
 def input_faults(topic: str, publishers, expected_type: str) -> tuple:
     """Findings on the heave topic that leave no trustworthy heave (the alarm is STALE);
     ``publishers``: ``[(node name, type name), ...]``."""
-    pubs = list(publishers)
     out = []
-    right = sorted(n for n, ty in pubs if ty == expected_type)      # endpoints, not names
-    wrong, types, nodes = _wrong_type(pubs, expected_type)
+    right, wrong, types, nodes = _split(publishers, expected_type)
     if wrong and not right:
         out.append(f"{topic} is offered as {types} by {nodes}; this suite expects "
                    f"{expected_type} (parameter input_type): no heave received")
@@ -53,9 +55,7 @@ def input_faults(topic: str, publishers, expected_type: str) -> tuple:
 def input_notes(topic: str, publishers, expected_type: str) -> tuple:
     """Findings on the heave topic that leave the verdict standing: publishers of another
     type beside one of the expected type (never delivered to this suite by DDS)."""
-    pubs = list(publishers)
-    wrong, types, nodes = _wrong_type(pubs, expected_type)
-    right = sorted(n for n, ty in pubs if ty == expected_type)
+    right, wrong, types, nodes = _split(publishers, expected_type)
     if not (wrong and right):
         return ()
     return (f"{topic} is also offered as {types} by {nodes}: not {expected_type}, so never "

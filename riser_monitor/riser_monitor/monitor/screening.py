@@ -330,24 +330,20 @@ class SampleScreen:
             out.extend(self._push_in_order(t, h))
         return out
 
-    def _repeat(self, t_s: float, h_m: float) -> str:
-        """'stuck' once the run of one repeated value (5a) is longer than a real sea makes it,
-        else ''."""
+    def _stuck(self, t_s: float, h_m: float) -> bool:
+        """The run of one repeated value (5a) is longer than a real sea makes it."""
         value, since, count = self._same
         if h_m != value:
             self._same = (h_m, t_s, 1)
-            return ""
+            return False
         self._same = (value, since, count + 1)
-        if count + 1 >= STUCK_MIN_SAMPLES and t_s - since > self.config.stuck_after_s:
-            return "stuck"
-        return ""
+        return count + 1 >= STUCK_MIN_SAMPLES and t_s - since > self.config.stuck_after_s
 
     def _push_in_order(self, t_s: float, h_m: float) -> list:
         cfg = self.config
-        repeat = self._repeat(t_s, h_m)
-        if repeat:
+        if self._stuck(t_s, h_m):
             self._newest_t = t_s
-            self._reject(repeat, t_s)
+            self._reject("stuck", t_s)
             return []
         if self._t and t_s - self._t[-1] > cfg.restart_gap_s:
             # a long outage: a fit across the hole is not trustworthy, start afresh

@@ -12,8 +12,9 @@ key-values), published on every update and at ``diagnostics_period_s``.
 Input faults seen on the ROS graph (monitor/graph_checks.py, every ``diagnostics_period_s``):
 ``platform/heave`` offered only with another type than ``input_type``, or by two publishers
 -> STALE with that reason; a publisher of another type beside the sensor -> named in every
-reason, /diagnostics at least WARN, the verdict unchanged (DDS never delivers it); another publisher of ``riser/alarm`` (a second suite in the namespace)
--> every reason says so and /diagnostics is ERROR.  From start-up, before any heave estimate
+reason, /diagnostics at least WARN, the verdict unchanged (DDS never delivers it); another
+publisher of ``riser/alarm`` (a second suite in the namespace) -> every reason says so and
+/diagnostics is ERROR.  From start-up, before any heave estimate
 arrives, the node publishes STALE ("no heave estimate yet" or the input fault): at once, then
 on its timer.  ``riser/alarm`` is transient local with depth 1: a late subscriber gets the
 current verdict at once.  Tunable at run time: ``alarm.*`` (thresholds, hysteresis; checked by
